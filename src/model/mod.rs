@@ -13,10 +13,12 @@
 mod coupling;
 mod design_problem;
 mod evaluate;
+mod vary;
 
 pub use coupling::{track_oscillators, wheel_oscillators};
 pub use design_problem::{DesignProblem, CONSTRAINTS};
 pub use evaluate::{DesignOutcome, DesignPoint, SteadyFigures};
+pub use vary::Variation;
 
 use crate::actuator::{Actuator, ActuatorError};
 use crate::contact::{Contact, ContactError};

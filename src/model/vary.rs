@@ -1,0 +1,113 @@
+//! A built model at changed operating or uncertain inputs, for the sensitivity study and the
+//! robust design option (issue 10): the wheel and track finite elements and the fit are
+//! reused, only what the changed inputs enter is rebuilt (the contact, the radiator, the
+//! modal damping).
+
+use serde::{Deserialize, Serialize};
+
+use super::{radiator_for, Model, ModelError};
+use crate::contact::Contact;
+use crate::problem::Violation;
+use crate::wheel::WheelModel;
+
+/// Inputs to change, each `None` to keep the problem's value. The keys are those of the
+/// problem file, with its units.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Variation {
+    /// Vehicle speed, km/h (`operating.speed_kmh`).
+    pub speed_kmh: Option<f64>,
+    /// Static normal force at the contact, N (`operating.normal_force`, Eq 7).
+    pub normal_force: Option<f64>,
+    /// Stationary lateral creepage gamma_2, dimensionless (`operating.lateral_creepage`, Eq 9).
+    pub lateral_creepage: Option<f64>,
+    /// Static friction coefficient mu_stat, dimensionless (`contact.friction.mu_static`,
+    /// Eq 11); replaces the one from the shear strengths (Eq 13).
+    pub mu_static: Option<f64>,
+    /// Factor on the rail's and the wheel's shear strengths tau_R, tau_W (Eq 13),
+    /// dimensionless; ignored when mu_static is given directly.
+    pub shear_strength_factor: Option<f64>,
+    /// Factor on every wheel mode's damping (Eq 1), dimensionless.
+    pub wheel_damping_factor: Option<f64>,
+    /// Receiver's lateral distance from the wheel, m (`radiation.lateral_distance`).
+    pub receiver_distance: Option<f64>,
+    /// Receiver's height above the rail head, m (`radiation.receiver_height`).
+    pub receiver_height: Option<f64>,
+}
+
+impl Variation {
+    /// Whether nothing is changed.
+    pub fn is_empty(&self) -> bool {
+        self == &Variation::default()
+    }
+}
+
+impl Model {
+    /// This model with the inputs of `variation` changed. Values are checked as the problem
+    /// file's are (a negative speed is an error, not a silent clamp).
+    pub fn varied(&self, variation: &Variation) -> Result<Model, ModelError> {
+        let mut model = self.clone();
+        let p = &mut model.loaded.problem;
+        if let Some(speed) = variation.speed_kmh {
+            p.operating.speed_kmh = speed;
+        }
+        if let Some(force) = variation.normal_force {
+            p.operating.normal_force = force;
+        }
+        if let Some(creepage) = variation.lateral_creepage {
+            p.operating.lateral_creepage = creepage;
+        }
+        if let Some(mu) = variation.mu_static {
+            p.contact.friction.mu_static = Some(mu);
+        } else if let Some(factor) = variation.shear_strength_factor {
+            let friction = &mut p.contact.friction;
+            friction.rail_shear_strength = friction.rail_shear_strength.map(|t| t * factor);
+            friction.wheel_shear_strength = friction.wheel_shear_strength.map(|t| t * factor);
+        }
+        if let Some(distance) = variation.receiver_distance {
+            p.radiation.lateral_distance = distance;
+        }
+        if let Some(height) = variation.receiver_height {
+            p.radiation.receiver_height = height;
+        }
+        let violations = p.validate();
+        if let Some(first) = violations.into_iter().next() {
+            return Err(ModelError::Problem(self.loaded.invalid(first)));
+        }
+        let p = &model.loaded.problem;
+        model.contact = Contact::build(
+            &p.contact,
+            p.operating.normal_force,
+            p.operating.speed(),
+            p.wheel.rolling_radius,
+        )?;
+        if let Some(factor) = variation.wheel_damping_factor {
+            if !(factor.is_finite() && factor > 0.0) {
+                return Err(ModelError::Problem(self.loaded.invalid(Violation {
+                    field: "wheel.damping".into(),
+                    expected: "a positive, finite factor on the modal damping".into(),
+                    found: factor.to_string(),
+                })));
+            }
+            scale_damping(&mut model.wheel, factor);
+            for actuator in &mut model.actuators {
+                scale_damping(&mut actuator.wheel, factor);
+            }
+        }
+        if variation.receiver_distance.is_some() || variation.receiver_height.is_some() {
+            let rate = model.settings.sample_rate;
+            model.radiator = radiator_for(&model.loaded, &model.wheel, rate)?;
+            for i in 0..model.actuators.len() {
+                let radiator = radiator_for(&model.loaded, &model.actuators[i].wheel, rate)?;
+                model.actuators[i].radiator = radiator;
+            }
+        }
+        Ok(model)
+    }
+}
+
+fn scale_damping(wheel: &mut WheelModel, factor: f64) {
+    for mode in &mut wheel.modes {
+        mode.damping_ratio *= factor;
+    }
+}
