@@ -228,7 +228,17 @@ pub fn run(args: &Args, quiet: bool, verbose: u8) -> Result<(), CliError> {
         say("baseline and linear stability...");
         let baseline = Simulated::of(&model, "baseline", &DesignPoint::BASELINE);
         let stability = model.stability();
-        let problem = DesignProblem::new(&model);
+        let problem = DesignProblem::robust(&model).map_err(|e| match e {
+            dither_opt::model::ModelError::Problem(p) => CliError::Input(p),
+            other => CliError::Failure(other.to_string()),
+        })?;
+        if loaded.problem.robust.is_active() {
+            say(&format!(
+                "robust design: every design at {} conditions ({})",
+                problem.condition_names().len(),
+                loaded.problem.robust.describe()
+            ));
+        }
         let mut settings: Settings = loaded
             .problem
             .design
@@ -334,6 +344,11 @@ pub fn run(args: &Args, quiet: bool, verbose: u8) -> Result<(), CliError> {
             pareto: from_run::pareto_points(&result),
             convergence: from_run::convergence(&result),
             sweeps,
+            robust_baseline: if loaded.problem.robust.is_active() {
+                problem.judge(&DesignPoint::BASELINE).details.robust
+            } else {
+                None
+            },
             ..Default::default()
         };
         for sim in std::iter::once(&baseline).chain(selected.iter().map(|(_, s)| s)) {
@@ -373,8 +388,12 @@ pub fn run(args: &Args, quiet: bool, verbose: u8) -> Result<(), CliError> {
             }
         }
         for (i, sim) in &selected {
-            data.designs
-                .push(from_run::design_summary(&model, &sim.label, &sim.outcome));
+            data.designs.push(from_run::judged_summary(
+                &model,
+                &sim.label,
+                &sim.outcome,
+                &eval(*i).details,
+            ));
             for (role, j) in &roles {
                 if j == i {
                     data.recommended.push(Recommendation {

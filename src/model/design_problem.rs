@@ -1,8 +1,15 @@
 //! The squeal design problem as the optimiser sees it (MODEL.md Sec 10): per catalogue entry
 //! a category with the voltage amplitude V0 (V) and the dither frequency f0 (Hz); objectives
 //! peak SPL and total SPL; constraints the actuator limits (normalised, g <= 0).
+//!
+//! With `[robust]` each design is evaluated at every condition; the objectives are the
+//! worst case (or the stated quantile) over them and each constraint is the worst over them,
+//! so a feasible robust design keeps every limit at every condition, and a design that does
+//! not run physically at one condition fails.
 
-use super::{DesignOutcome, DesignPoint, Model};
+use rayon::prelude::*;
+
+use super::{ConditionFigures, DesignOutcome, DesignPoint, Model, ModelError, RobustFigures};
 use crate::actuator::limits;
 use crate::metrics::Weighting;
 use crate::optimise::{Category, Design, EvalState, Evaluation, Evaluator, LinearConstraint};
@@ -23,6 +30,9 @@ pub struct DesignProblem<'a> {
     model: &'a Model,
     /// Catalogue indices searched, in category order.
     pub entries: Vec<usize>,
+    /// The robust conditions beyond the nominal (name, model), in problem order; empty when
+    /// the design is for the nominal condition only.
+    conditions: Vec<(String, Model)>,
 }
 
 impl<'a> DesignProblem<'a> {
@@ -36,7 +46,143 @@ impl<'a> DesignProblem<'a> {
             .filter(|(_, a)| wanted.is_empty() || wanted.iter().any(|w| w == a.actuator.name()))
             .map(|(i, _)| i)
             .collect();
-        Self { model, entries }
+        Self {
+            model,
+            entries,
+            conditions: Vec::new(),
+        }
+    }
+
+    /// The problem over the conditions of `[robust]` (the nominal one only when the section
+    /// lists none): one model per condition, sharing the wheel and track FE.
+    pub fn robust(model: &'a Model) -> Result<Self, ModelError> {
+        let mut problem = Self::new(model);
+        problem.conditions = model
+            .loaded
+            .problem
+            .robust
+            .conditions
+            .iter()
+            .map(|c| Ok((c.name.clone(), model.varied(&c.inputs)?)))
+            .collect::<Result<_, ModelError>>()?;
+        Ok(problem)
+    }
+
+    /// A catalogue design judged as the search judges it: at the nominal condition, or
+    /// over every condition of `[robust]`.
+    pub fn judge(&self, point: &DesignPoint) -> Evaluation<DesignOutcome> {
+        if self.conditions.is_empty() {
+            self.scored(self.model.evaluate(point))
+        } else {
+            self.robust_evaluation(point)
+        }
+    }
+
+    /// Names of the conditions a design is judged over, in order.
+    pub fn condition_names(&self) -> Vec<String> {
+        self.models().iter().map(|(n, _)| n.to_string()).collect()
+    }
+
+    fn models(&self) -> Vec<(&str, &Model)> {
+        let robust = &self.model.loaded.problem.robust;
+        let mut models = Vec::new();
+        if self.conditions.is_empty() || robust.include_nominal {
+            models.push((crate::problem::robust::NOMINAL, self.model));
+        }
+        models.extend(self.conditions.iter().map(|(n, m)| (n.as_str(), m)));
+        models
+    }
+
+    /// Objectives, constraints and state of one outcome.
+    fn scored(&self, outcome: DesignOutcome) -> Evaluation<DesignOutcome> {
+        let mut constraints = vec![-1.0; CONSTRAINTS.len()];
+        if let Some(l) = &outcome.limits {
+            for c in &l.constraints {
+                if let Some(slot) = CONSTRAINTS.iter().position(|n| *n == c.name) {
+                    constraints[slot] = c.value;
+                }
+            }
+        }
+        let (objectives, state) = match (&outcome.metrics, outcome.state.is_physical()) {
+            (Some(m), true) => (
+                vec![m.peak_spl_db, m.total(self.weighting())],
+                EvalState::Ok,
+            ),
+            _ => (
+                vec![f64::NAN, f64::NAN],
+                EvalState::Failed(outcome.state.describe()),
+            ),
+        };
+        Evaluation {
+            objectives,
+            constraints,
+            state,
+            details: outcome,
+        }
+    }
+
+    /// One design over every condition, combined by the robust statistic.
+    fn robust_evaluation(&self, point: &DesignPoint) -> Evaluation<DesignOutcome> {
+        let robust = &self.model.loaded.problem.robust;
+        let models = self.models();
+        // Collected in condition order: the result does not depend on the thread count.
+        let scored: Vec<Evaluation<DesignOutcome>> = models
+            .par_iter()
+            .map(|(_, m)| self.scored(m.evaluate(point)))
+            .collect();
+        let weighting = self.weighting();
+        let figures: Vec<ConditionFigures> = models
+            .iter()
+            .zip(&scored)
+            .map(|((name, _), e)| ConditionFigures {
+                name: name.to_string(),
+                state: e.details.state.describe(),
+                peak_spl_db: e.details.metrics.as_ref().map(|m| m.peak_spl_db),
+                total_spl_db: e.details.metrics.as_ref().map(|m| m.total(weighting)),
+                peak_frequency_hz: e.details.metrics.as_ref().map(|m| m.peak_frequency_hz),
+                feasible: e.details.feasible(),
+            })
+            .collect();
+        let failed = models
+            .iter()
+            .zip(&scored)
+            .find_map(|((name, _), e)| match &e.state {
+                EvalState::Failed(why) => Some(format!("at condition \"{name}\": {why}")),
+                EvalState::Ok => None,
+            });
+        let combine = |k: usize| -> f64 {
+            let values: Vec<f64> = scored.iter().map(|e| e.objectives[k]).collect();
+            robust.combine(&values)
+        };
+        let (objectives, state) = match failed {
+            Some(why) => (vec![f64::NAN, f64::NAN], EvalState::Failed(why)),
+            None => (vec![combine(0), combine(1)], EvalState::Ok),
+        };
+        let constraints = (0..CONSTRAINTS.len())
+            .map(|k| {
+                scored
+                    .iter()
+                    .map(|e| e.constraints[k])
+                    .fold(f64::NEG_INFINITY, f64::max)
+            })
+            .collect();
+        let mut details = scored
+            .into_iter()
+            .next()
+            .map(|e| e.details)
+            .expect("a robust problem has at least one condition");
+        details.robust = Some(RobustFigures {
+            statistic: robust.describe(),
+            peak_spl_db: objectives[0],
+            total_spl_db: objectives[1],
+            conditions: figures,
+        });
+        Evaluation {
+            objectives,
+            constraints,
+            state,
+            details,
+        }
     }
 
     /// The catalogue design of an optimiser design.
@@ -107,31 +253,6 @@ impl Evaluator for DesignProblem<'_> {
     }
 
     fn evaluate(&self, design: &Design) -> Evaluation<DesignOutcome> {
-        let point = self.design_point(design);
-        let outcome = self.model.evaluate(&point);
-        let mut constraints = vec![-1.0; CONSTRAINTS.len()];
-        if let Some(l) = &outcome.limits {
-            for c in &l.constraints {
-                if let Some(slot) = CONSTRAINTS.iter().position(|n| *n == c.name) {
-                    constraints[slot] = c.value;
-                }
-            }
-        }
-        let (objectives, state) = match (&outcome.metrics, outcome.state.is_physical()) {
-            (Some(m), true) => (
-                vec![m.peak_spl_db, m.total(self.weighting())],
-                EvalState::Ok,
-            ),
-            _ => (
-                vec![f64::NAN, f64::NAN],
-                EvalState::Failed(outcome.state.describe()),
-            ),
-        };
-        Evaluation {
-            objectives,
-            constraints,
-            state,
-            details: outcome,
-        }
+        self.judge(&self.design_point(design))
     }
 }

@@ -68,6 +68,40 @@ pub struct DesignOutcome {
     pub limits: Option<LimitReport>,
     /// Simulated time, s.
     pub simulated_time: f64,
+    /// The design at every condition of a robust design (`[robust]`); absent otherwise.
+    /// The fields above are then those of the first condition (the nominal when included).
+    #[serde(default)]
+    pub robust: Option<RobustFigures>,
+}
+
+/// A design judged over several operating conditions (`[robust]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RobustFigures {
+    /// How the conditions were combined ("worst case", "80 % quantile").
+    pub statistic: String,
+    /// The combined peak SPL, dB re 20 uPa (the optimiser's first objective).
+    pub peak_spl_db: f64,
+    /// The combined total SPL, dB re 20 uPa (the second objective).
+    pub total_spl_db: f64,
+    /// Each condition's figures, in problem order.
+    pub conditions: Vec<ConditionFigures>,
+}
+
+/// One condition's figures of a design.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ConditionFigures {
+    /// Condition name from the problem file.
+    pub name: String,
+    /// How the run ended, in words.
+    pub state: String,
+    /// Peak SPL, dB re 20 uPa (absent if the run was not physical).
+    pub peak_spl_db: Option<f64>,
+    /// Total SPL in the analysis band, dB re 20 uPa (absent if the run was not physical).
+    pub total_spl_db: Option<f64>,
+    /// Frequency of the peak, Hz.
+    pub peak_frequency_hz: Option<f64>,
+    /// Physical and within every actuator limit.
+    pub feasible: bool,
 }
 
 impl DesignOutcome {
@@ -236,6 +270,7 @@ impl Model {
             steady,
             limits,
             simulated_time: out.end_time,
+            robust: None,
         };
         (out, pressure, outcome)
     }

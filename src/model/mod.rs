@@ -17,7 +17,7 @@ mod vary;
 
 pub use coupling::{track_oscillators, wheel_oscillators};
 pub use design_problem::{DesignProblem, CONSTRAINTS};
-pub use evaluate::{DesignOutcome, DesignPoint, SteadyFigures};
+pub use evaluate::{ConditionFigures, DesignOutcome, DesignPoint, RobustFigures, SteadyFigures};
 pub use vary::Variation;
 
 use crate::actuator::{Actuator, ActuatorError};

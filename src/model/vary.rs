@@ -3,44 +3,11 @@
 //! reused, only what the changed inputs enter is rebuilt (the contact, the radiator, the
 //! modal damping).
 
-use serde::{Deserialize, Serialize};
-
 use super::{radiator_for, Model, ModelError};
 use crate::contact::Contact;
+pub use crate::problem::robust::Variation;
 use crate::problem::Violation;
 use crate::wheel::WheelModel;
-
-/// Inputs to change, each `None` to keep the problem's value. The keys are those of the
-/// problem file, with its units.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Variation {
-    /// Vehicle speed, km/h (`operating.speed_kmh`).
-    pub speed_kmh: Option<f64>,
-    /// Static normal force at the contact, N (`operating.normal_force`, Eq 7).
-    pub normal_force: Option<f64>,
-    /// Stationary lateral creepage gamma_2, dimensionless (`operating.lateral_creepage`, Eq 9).
-    pub lateral_creepage: Option<f64>,
-    /// Static friction coefficient mu_stat, dimensionless (`contact.friction.mu_static`,
-    /// Eq 11); replaces the one from the shear strengths (Eq 13).
-    pub mu_static: Option<f64>,
-    /// Factor on the rail's and the wheel's shear strengths tau_R, tau_W (Eq 13),
-    /// dimensionless; ignored when mu_static is given directly.
-    pub shear_strength_factor: Option<f64>,
-    /// Factor on every wheel mode's damping (Eq 1), dimensionless.
-    pub wheel_damping_factor: Option<f64>,
-    /// Receiver's lateral distance from the wheel, m (`radiation.lateral_distance`).
-    pub receiver_distance: Option<f64>,
-    /// Receiver's height above the rail head, m (`radiation.receiver_height`).
-    pub receiver_height: Option<f64>,
-}
-
-impl Variation {
-    /// Whether nothing is changed.
-    pub fn is_empty(&self) -> bool {
-        self == &Variation::default()
-    }
-}
 
 impl Model {
     /// This model with the inputs of `variation` changed. Values are checked as the problem

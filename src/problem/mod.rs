@@ -18,6 +18,7 @@ pub mod modal_file;
 pub mod operating;
 pub mod radiation;
 pub mod receptance_file;
+pub mod robust;
 pub mod simulation;
 pub mod track;
 pub mod wheel;
@@ -70,6 +71,10 @@ pub struct Problem {
     /// Design space, objectives, constraints and optimiser settings (MODEL.md Sec 10).
     #[serde(default)]
     pub design: design::DesignInput,
+    /// Several operating conditions for a robust design (worst case or a quantile over
+    /// them); absent: the design is for the operating point above only.
+    #[serde(default)]
+    pub robust: robust::RobustInput,
 }
 
 fn default_seed() -> u64 {
@@ -92,6 +97,7 @@ impl Problem {
         v.section("radiation", |v| self.radiation.validate(v));
         v.section("simulation", |v| self.simulation.validate(v));
         v.section("design", |v| self.design.validate(v));
+        v.section("robust", |v| self.robust.validate(v));
         self.validate_across(&mut v);
         v.into_violations()
     }

@@ -41,6 +41,9 @@ pub struct ReportData {
     pub convergence: Option<Convergence>,
     /// One-at-a-time sensitivity table (tornado plot).
     pub sensitivity: Option<Sensitivity>,
+    /// No control at every operating condition of a robust design (`[robust]`).
+    #[serde(default)]
+    pub robust_baseline: Option<crate::model::RobustFigures>,
     /// Radiated pressure time series to write as WAV files. Not stored in
     /// `report-data.json` (too large); a rebuilt report keeps the WAV files and the
     /// [`ReportData::audio_summary`] of the run that wrote them.
@@ -175,6 +178,10 @@ pub struct DesignSummary {
     pub margins: Vec<LimitMargin>,
     /// True if all constraints hold.
     pub feasible: bool,
+    /// A robust design's figures at every operating condition (`[robust]`); the peak and
+    /// total SPL above are then the combined (worst-case or quantile) values.
+    #[serde(default)]
+    pub robust: Option<crate::model::RobustFigures>,
 }
 
 /// The purpose a design is recommended for.

@@ -160,6 +160,45 @@ fn change(value: f64, baseline: Option<f64>) -> String {
     }
 }
 
+/// A robust design's conditions: the combined figures are the table above.
+fn robust_blocks(r: &crate::model::RobustFigures, out: &mut Vec<Block>) {
+    out.push(p(format!(
+        "Robust design: peak and total SPL above are the {} over {} operating conditions; \
+         the limits must hold at every one.",
+        r.statistic,
+        r.conditions.len()
+    )));
+    let db = |x: Option<f64>| x.map(fmt_db).unwrap_or_else(|| "-".to_string());
+    out.push(Block::Table {
+        headers: [
+            "condition",
+            "state",
+            "peak SPL",
+            "peak at",
+            "total SPL",
+            "feasible",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows: r
+            .conditions
+            .iter()
+            .map(|c| {
+                vec![
+                    c.name.clone(),
+                    c.state.clone(),
+                    db(c.peak_spl_db),
+                    c.peak_frequency_hz
+                        .map(|f| with_unit(f, "Hz"))
+                        .unwrap_or_else(|| "-".to_string()),
+                    db(c.total_spl_db),
+                    if c.feasible { "yes" } else { "NO" }.to_string(),
+                ]
+            })
+            .collect(),
+    });
+}
+
 fn design_blocks(data: &ReportData, d: &DesignSummary, out: &mut Vec<Block>) {
     let base = data.baseline.as_ref();
     let mut rows = vec![
@@ -188,6 +227,9 @@ fn design_blocks(data: &ReportData, d: &DesignSummary, out: &mut Vec<Block>) {
         headers: vec!["quantity".to_string(), "value".to_string()],
         rows,
     });
+    if let Some(r) = &d.robust {
+        robust_blocks(r, out);
+    }
     if d.margins.is_empty() {
         out.push(p("No limits apply to this design."));
         return;
@@ -263,6 +305,10 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
                     vec!["total SPL".to_string(), fmt_db(s.total_spl_db)],
                 ],
             });
+            if let Some(r) = &data.robust_baseline {
+                b.push(p("At every operating condition of the robust design:"));
+                robust_blocks(r, &mut b);
+            }
             b.push(h(3, "Unstable eigenvalues"));
             if s.unstable_eigenvalues.is_empty() {
                 b.push(p(

@@ -182,7 +182,26 @@ pub fn design_summary(model: &Model, name: &str, o: &DesignOutcome) -> DesignSum
         }),
         margins,
         feasible: o.feasible(),
+        robust: None,
     }
+}
+
+/// A design's summary as the search judged it: with `[robust]`, the peak and total SPL are
+/// the combined values over the conditions and each condition's figures are attached.
+pub fn judged_summary(
+    model: &Model,
+    name: &str,
+    o: &DesignOutcome,
+    judged: &DesignOutcome,
+) -> DesignSummary {
+    let mut summary = design_summary(model, name, o);
+    if let Some(r) = &judged.robust {
+        summary.peak_spl_db = r.peak_spl_db;
+        summary.total_spl_db = r.total_spl_db;
+        summary.feasible = r.conditions.iter().all(|c| c.feasible);
+        summary.robust = Some(r.clone());
+    }
+    summary
 }
 
 /// Name of an evaluation in tables and files.

@@ -59,6 +59,7 @@ pub fn design(
             },
         ],
         feasible: true,
+        robust: None,
     }
 }
 
@@ -246,6 +247,7 @@ pub fn full_data() -> ReportData {
                 },
             ],
         }),
+        robust_baseline: None,
         audio: vec![
             PressureSignal {
                 label: "baseline".into(),

@@ -1,0 +1,227 @@
+//! `[robust]`: design for several operating conditions at once (issue 10, robust design).
+//!
+//! A squealing curve is passed at different speeds, with different creepages (wear, bogie
+//! steering) and frictions (weather). With `[robust]` the optimiser evaluates each design at
+//! every listed condition and minimises the worst case (or a stated quantile) of each
+//! objective; the limits must hold at every condition.
+//!
+//! ```toml
+//! [robust]
+//! statistic = "worst"          # or "quantile" with quantile = 0.8
+//! [[robust.conditions]]
+//! name = "30 km/h"
+//! inputs = { speed_kmh = 30.0 }
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+use super::Validator;
+
+/// Inputs to change from the problem's own values, each `None` to keep the problem's value.
+/// The keys are those of the problem file, with its units.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Variation {
+    /// Vehicle speed, km/h (`operating.speed_kmh`).
+    pub speed_kmh: Option<f64>,
+    /// Static normal force at the contact, N (`operating.normal_force`, Eq 7).
+    pub normal_force: Option<f64>,
+    /// Stationary lateral creepage gamma_2, dimensionless (`operating.lateral_creepage`, Eq 9).
+    pub lateral_creepage: Option<f64>,
+    /// Static friction coefficient mu_stat, dimensionless (`contact.friction.mu_static`,
+    /// Eq 11); replaces the one from the shear strengths (Eq 13).
+    pub mu_static: Option<f64>,
+    /// Factor on the rail's and the wheel's shear strengths tau_R, tau_W (Eq 13),
+    /// dimensionless; ignored when mu_static is given directly.
+    pub shear_strength_factor: Option<f64>,
+    /// Factor on every wheel mode's damping (Eq 1), dimensionless.
+    pub wheel_damping_factor: Option<f64>,
+    /// Receiver's lateral distance from the wheel, m (`radiation.lateral_distance`).
+    pub receiver_distance: Option<f64>,
+    /// Receiver's height above the rail head, m (`radiation.receiver_height`).
+    pub receiver_height: Option<f64>,
+}
+
+impl Variation {
+    /// Whether nothing is changed.
+    pub fn is_empty(&self) -> bool {
+        self == &Variation::default()
+    }
+
+    /// Checks the given values: positive and finite where a physical quantity must be.
+    pub(super) fn validate(&self, v: &mut Validator) {
+        let positive = [
+            ("speed_kmh", self.speed_kmh, "km/h"),
+            ("normal_force", self.normal_force, "N"),
+            ("lateral_creepage", self.lateral_creepage, "(dimensionless)"),
+            ("mu_static", self.mu_static, "(dimensionless)"),
+            (
+                "shear_strength_factor",
+                self.shear_strength_factor,
+                "(factor)",
+            ),
+            (
+                "wheel_damping_factor",
+                self.wheel_damping_factor,
+                "(factor)",
+            ),
+            ("receiver_distance", self.receiver_distance, "m"),
+        ];
+        for (key, value, unit) in positive {
+            if let Some(x) = value {
+                v.positive(key, x, unit);
+            }
+        }
+        if let Some(h) = self.receiver_height {
+            v.finite("receiver_height", h, "m");
+        }
+    }
+}
+
+/// One operating condition of a robust design.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConditionInput {
+    /// Name in tables and the report (unique).
+    pub name: String,
+    /// What differs from the problem's own values.
+    pub inputs: Variation,
+}
+
+/// How the per-condition values of an objective are combined.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RobustStatistic {
+    /// The largest value over the conditions (default): the design is judged by its worst
+    /// condition.
+    #[default]
+    Worst,
+    /// The `quantile` of the values (linear interpolation between order statistics,
+    /// Hyndman & Fan 1996 definition 7, as numpy's default).
+    Quantile,
+}
+
+/// The `[robust]` section; absent means a design for the problem's own condition only.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobustInput {
+    /// How each objective is combined over the conditions. Default "worst".
+    #[serde(default)]
+    pub statistic: RobustStatistic,
+    /// The quantile for `statistic = "quantile"`, in (0, 1].
+    pub quantile: Option<f64>,
+    /// Whether the problem's own operating point counts as the first condition. Default true.
+    #[serde(default = "default_true")]
+    pub include_nominal: bool,
+    /// The further conditions.
+    #[serde(default)]
+    pub conditions: Vec<ConditionInput>,
+}
+
+fn default_true() -> bool {
+    true
+}
+
+/// Name of the problem's own condition in tables.
+pub const NOMINAL: &str = "nominal";
+
+impl RobustInput {
+    /// Whether a robust design is asked for (at least one condition beyond the nominal).
+    pub fn is_active(&self) -> bool {
+        !self.conditions.is_empty()
+    }
+
+    /// Combines per-condition values of one objective (all finite) by the statistic.
+    pub fn combine(&self, values: &[f64]) -> f64 {
+        match self.statistic {
+            RobustStatistic::Worst => values.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            RobustStatistic::Quantile => quantile(values, self.quantile.unwrap_or(1.0)),
+        }
+    }
+
+    /// The statistic in words, for reports.
+    pub fn describe(&self) -> String {
+        match self.statistic {
+            RobustStatistic::Worst => "worst case".to_string(),
+            RobustStatistic::Quantile => {
+                format!("{:.0} % quantile", 100.0 * self.quantile.unwrap_or(1.0))
+            }
+        }
+    }
+
+    pub(super) fn validate(&self, v: &mut Validator) {
+        match (self.statistic, self.quantile) {
+            (RobustStatistic::Quantile, None) => v.fail(
+                "quantile",
+                "a quantile in (0, 1] with statistic = \"quantile\"",
+                "nothing",
+            ),
+            (RobustStatistic::Quantile, Some(q)) if !(q > 0.0 && q <= 1.0) => {
+                v.fail("quantile", "a quantile in (0, 1]", q)
+            }
+            (RobustStatistic::Worst, Some(q)) => v.fail(
+                "quantile",
+                "no quantile with statistic = \"worst\" (or statistic = \"quantile\")",
+                q,
+            ),
+            _ => {}
+        }
+        for (i, c) in self.conditions.iter().enumerate() {
+            v.item("conditions", i, |v| {
+                if c.name.trim().is_empty() {
+                    v.fail("name", "a non-empty condition name", "\"\"");
+                } else if c.name == NOMINAL && self.include_nominal
+                    || self.conditions[..i].iter().any(|o| o.name == c.name)
+                {
+                    v.fail("name", "a name used by no other condition", &c.name);
+                }
+                if c.inputs.is_empty() {
+                    v.fail(
+                        "inputs",
+                        "at least one input that differs (e.g. inputs = { speed_kmh = 30.0 })",
+                        "{}",
+                    );
+                }
+                v.section("inputs", |v| c.inputs.validate(v));
+            });
+        }
+    }
+}
+
+/// The `q` quantile of `values` by linear interpolation between order statistics (Hyndman &
+/// Fan 1996, definition 7): position `q (n - 1)` in the sorted values.
+pub fn quantile(values: &[f64], q: f64) -> f64 {
+    if values.is_empty() {
+        return f64::NAN;
+    }
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let position = q.clamp(0.0, 1.0) * (sorted.len() - 1) as f64;
+    let below = position.floor() as usize;
+    let above = (below + 1).min(sorted.len() - 1);
+    let fraction = position - below as f64;
+    sorted[below] + fraction * (sorted[above] - sorted[below])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// numpy.quantile([1, 2, 3, 4], q) with the default (linear) method: 0.5 -> 2.5,
+    /// 0.8 -> 3.4, 1.0 -> 4.0, 0.0 -> 1.0.
+    #[test]
+    fn quantile_matches_definition_7() {
+        let v = [4.0, 1.0, 3.0, 2.0];
+        assert_eq!(quantile(&v, 0.5), 2.5);
+        assert!((quantile(&v, 0.8) - 3.4).abs() < 1e-12);
+        assert_eq!(quantile(&v, 1.0), 4.0);
+        assert_eq!(quantile(&v, 0.0), 1.0);
+        assert_eq!(quantile(&[7.0], 0.3), 7.0);
+    }
+
+    #[test]
+    fn worst_is_the_largest() {
+        let r = RobustInput::default();
+        assert_eq!(r.combine(&[80.0, 92.5, 85.0]), 92.5);
+    }
+}
