@@ -25,7 +25,10 @@ impl Model {
             p.operating.lateral_creepage = creepage;
         }
         if let Some(mu) = variation.mu_static {
+            // Given directly, mu_stat replaces Eq 13 (the file may give either, not both).
             p.contact.friction.mu_static = Some(mu);
+            p.contact.friction.rail_shear_strength = None;
+            p.contact.friction.wheel_shear_strength = None;
         } else if let Some(factor) = variation.shear_strength_factor {
             let friction = &mut p.contact.friction;
             friction.rail_shear_strength = friction.rail_shear_strength.map(|t| t * factor);
