@@ -38,4 +38,6 @@ pub mod metrics;
 pub mod optimise;
 pub mod pareto;
 
+pub mod sensitivity;
+
 pub mod report;

@@ -13,6 +13,7 @@ mod contact;
 mod modes;
 mod report;
 mod run;
+mod sensitivity;
 mod simulate;
 mod stability;
 mod track;
@@ -59,6 +60,12 @@ enum Command {
     ///
     /// Example: `dither-opt report results/paper-r220-freight`
     Report(report::ReportArgs),
+    /// One-at-a-time sensitivity of the no-control squeal and of a few designs to the inputs
+    /// the paper does not pin down (friction, shear strengths, creepage, speed, normal force,
+    /// wheel damping, receiver position); flags recommendations that flip.
+    ///
+    /// Example: `dither-opt sensitivity --designs results/paper-r220-freight --out sens`
+    Sensitivity(sensitivity::Args),
     /// Put two runs' fronts and recommended designs side by side (one plot, one table).
     ///
     /// Example: `dither-opt compare results/run-a results/run-b --out results/a-vs-b`
@@ -145,6 +152,7 @@ pub fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(args),
         Command::Run(args) => run::run(args, cli.quiet, cli.verbose),
         Command::Validate(args) => validate::run(args),
+        Command::Sensitivity(args) => sensitivity::run(args, cli.quiet),
         Command::Report(args) => report::run_report(args),
         Command::Compare(args) => report::run_compare(args),
         Command::Stability(args) => stability::run(args),

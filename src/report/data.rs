@@ -41,6 +41,9 @@ pub struct ReportData {
     pub convergence: Option<Convergence>,
     /// One-at-a-time sensitivity table (tornado plot).
     pub sensitivity: Option<Sensitivity>,
+    /// The one-at-a-time study of the baseline and the recommended designs (issue 10); when
+    /// present the report shows it (tables, flags, tornado) instead of `sensitivity`.
+    pub sensitivity_study: Option<SensitivityRecord>,
     /// Radiated pressure time series to write as WAV files. Not stored in
     /// `report-data.json` (too large); a rebuilt report keeps the WAV files and the
     /// [`ReportData::audio_summary`] of the run that wrote them.
@@ -341,6 +344,15 @@ pub struct SensitivityRow {
     pub objective_at_low: f64,
     /// Objective with the parameter at its high value.
     pub objective_at_high: f64,
+}
+
+/// A sensitivity study as a run computed it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SensitivityRecord {
+    /// The study (deterministic: the same for any thread count).
+    pub study: crate::sensitivity::SensitivityStudy,
+    /// Wall-clock time it took, s.
+    pub wall_time_s: f64,
 }
 
 /// Radiated sound pressure at the receiver, to be written as a WAV file.

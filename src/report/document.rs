@@ -379,6 +379,11 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
 
     b.push(h(2, "Sensitivity"));
     match &data.sensitivity {
+        _ if data.sensitivity_study.is_some() => {
+            if let Some(record) = &data.sensitivity_study {
+                b.extend(super::sensitivity::blocks(record, figures));
+            }
+        }
         Some(s) => {
             if let Some(f) = figure_block(figures, "tornado") {
                 b.push(f);
@@ -450,6 +455,12 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
                 rows: vec![
                     vec!["evaluation budget".into(), opt(pv.evaluation_budget)],
                     vec!["evaluations".into(), opt(pv.evaluations)],
+                    vec![
+                        "sensitivity evaluations".into(),
+                        data.sensitivity_study.as_ref().map_or("-".into(), |s| {
+                            format!("{} ({:.1} s)", s.study.evaluations, s.wall_time_s)
+                        }),
+                    ],
                     vec!["seed".into(), r.seed.to_string()],
                     vec!["start (UTC)".into(), r.start_time_utc.clone()],
                     vec!["wall time".into(), format!("{:.1} s", r.wall_time_s)],

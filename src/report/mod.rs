@@ -11,6 +11,7 @@
 //! | `<figure>.svg`, `<figure>.png` | every plot (`pareto`, `spectra`, `time-histories`, `elongation`, `sweep-<i>-<param>`, `convergence`, `tornado`) |
 //! | `<label>.wav` | radiated pressure at 48 kHz, one common gain ([`wav`]) |
 //! | `pareto.csv` | every evaluated design ([`csv::pareto_csv`]) |
+//! | `sensitivity.csv` | the one-at-a-time study, one line per evaluation ([`sensitivity::csv`]) |
 //! | `report-data.json` | the [`ReportData`] (without the audio samples), for [`read_report_data`] |
 //! | `run.json` | the [`output::RunRecord`], when provenance is given |
 //!
@@ -31,6 +32,7 @@ pub mod markdown;
 pub mod output;
 pub mod plots;
 pub mod progress;
+pub mod sensitivity;
 pub mod validation;
 pub mod wav;
 
@@ -132,7 +134,9 @@ pub fn render_figures(data: &ReportData) -> Result<Vec<Figure>, ReportError> {
     if let Some(c) = &data.convergence {
         figures.push(plots::convergence(c)?);
     }
-    if let Some(s) = &data.sensitivity {
+    if let Some(s) = &data.sensitivity_study {
+        figures.push(sensitivity::tornado(&s.study)?);
+    } else if let Some(s) = &data.sensitivity {
         figures.push(plots::tornado(s)?);
     }
     Ok(figures)
@@ -184,6 +188,9 @@ pub fn write_report_into(out: &mut OutputDir, data: &ReportData) -> Result<(), R
     out.write(REPORT_DATA_FILE, &json)?;
     if !stored.pareto.is_empty() {
         out.write("pareto.csv", csv::pareto_csv(&stored.pareto).as_bytes())?;
+    }
+    if let Some(s) = &stored.sensitivity_study {
+        out.write("sensitivity.csv", sensitivity::csv(&s.study).as_bytes())?;
     }
     if let Some(p) = &stored.provenance {
         out.write_json(RUN_RECORD_FILE, &p.run)?;

@@ -258,6 +258,7 @@ pub fn full_data() -> ReportData {
                 pressure_pa: sine(20_000, rate, 365.0, 0.2),
             },
         ],
+        sensitivity_study: None,
         audio_summary: None,
         provenance: Some(Provenance {
             run,

@@ -14,5 +14,5 @@ pub use common::Figure;
 pub use convergence::convergence;
 pub use pareto::{pareto_compare, pareto_front, FrontRun};
 pub use spectrum::spectra;
-pub use sweep::{sweep, tornado};
+pub use sweep::{sweep, tornado, tornado_panels};
 pub use time::{elongation, time_histories};

@@ -10,6 +10,7 @@ use super::common::{
 };
 use super::panel::{LineKind, Panel, PanelStack, Series};
 use crate::report::data::{Sensitivity, Sweep};
+use crate::report::document::fmt_num;
 use crate::report::output::safe_file_stem;
 use crate::report::ReportError;
 
@@ -77,6 +78,56 @@ pub fn tornado(table: &Sensitivity) -> Result<Figure, ReportError> {
     )
 }
 
+/// Largest swing on top (the last drawn row is the top of the chart).
+fn swing_order(table: &Sensitivity) -> Vec<usize> {
+    let swing = |i: usize| {
+        let r = &table.rows[i];
+        let d = (r.objective_at_high - r.objective_at_low).abs();
+        if d.is_finite() {
+            d
+        } else {
+            f64::INFINITY
+        }
+    };
+    let mut order: Vec<usize> = (0..table.rows.len()).collect();
+    order.sort_by(|&a, &b| swing(a).total_cmp(&swing(b)));
+    order
+}
+
+struct TornadoStack<'a>(Vec<TornadoDraw<'a>>);
+
+impl Draw for TornadoStack<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        let areas = root.split_evenly((self.0.len().max(1), 1));
+        for (panel, area) in self.0.iter().zip(&areas) {
+            panel.draw(area)?;
+        }
+        Ok(())
+    }
+}
+
+/// Tornado plots of several tables stacked in one figure named `name` (one panel per
+/// table, each with its largest swing on top; non-finite values draw no bar).
+pub fn tornado_panels(name: &str, tables: &[Sensitivity]) -> Result<Figure, ReportError> {
+    let panels = tables
+        .iter()
+        .map(|table| TornadoDraw {
+            table,
+            order: swing_order(table),
+        })
+        .collect();
+    let objectives: Vec<&str> = tables.iter().map(|t| t.objective.as_str()).collect();
+    let title = format!(
+        "Sensitivity (one at a time): change from nominal of {}",
+        objectives.join("; ")
+    );
+    let height = 60 + 420 * tables.len().max(1) as u32;
+    render(name, &title, (1000, height), &TornadoStack(panels))
+}
+
 impl Draw for TornadoDraw<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
     where
@@ -103,7 +154,10 @@ impl Draw for TornadoDraw<'_> {
                 let r = &rows[i];
                 format!(
                     "{} [{}, {}] {}",
-                    r.parameter, r.low_value, r.high_value, r.unit
+                    r.parameter,
+                    fmt_num(r.low_value),
+                    fmt_num(r.high_value),
+                    r.unit
                 )
             })
             .collect();
@@ -152,6 +206,9 @@ impl Draw for TornadoDraw<'_> {
                 (r.objective_at_high, high_colour),
             ] {
                 let d = value - t.nominal;
+                if !d.is_finite() {
+                    continue;
+                }
                 chart.draw_series(std::iter::once(Rectangle::new(
                     [(0.0_f64.min(d), y - 0.35), (0.0_f64.max(d), y + 0.35)],
                     colour.mix(0.8).filled(),

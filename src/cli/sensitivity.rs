@@ -1,0 +1,208 @@
+//! `dither-opt sensitivity`: the one-at-a-time study of the no-control squeal and of a few
+//! designs (the recommended designs of an earlier run, or the paper's 10 V / 10 kHz designs
+//! on every catalogue entry).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use dither_opt::model::{DesignPoint, Model};
+use dither_opt::report::data::{Role, SensitivityRecord};
+use dither_opt::report::output::OutputDir;
+use dither_opt::report::progress::Progress;
+use dither_opt::report::{read_report_data, sensitivity as table};
+use dither_opt::sensitivity::{self, Objective, Recommended, SensitivityStudy, Settings, Subject};
+
+use super::{load, CliError};
+
+/// Arguments of `sensitivity`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Problem file (default: the built-in case study).
+    pub problem: Option<PathBuf>,
+    /// Study the recommended designs of an earlier `dither-opt run` (its output directory);
+    /// default: the paper's designs, every catalogue entry at V0 = 10 V, f0 = 10 kHz.
+    #[arg(long)]
+    pub designs: Option<PathBuf>,
+    /// Factors to vary, comma-separated keys (default: all): mu_static,
+    /// shear_strength_factor, lateral_creepage, speed_kmh, normal_force,
+    /// wheel_damping_factor, receiver_distance, receiver_height.
+    #[arg(long)]
+    pub factors: Option<String>,
+    /// Worker threads (default: all cores). The result does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Print the study as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write sensitivity.json, sensitivity.csv and tornado.svg/png into this directory.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+fn failure(e: impl std::fmt::Display) -> CliError {
+    CliError::Failure(e.to_string())
+}
+
+/// The paper's designs (V0 = 10 V, f0 = 10 kHz, within the searched ranges) on every
+/// catalogue entry.
+pub fn paper_designs(model: &Model) -> Vec<Subject> {
+    let d = &model.loaded.problem.design;
+    let v0 = 10f64.clamp(d.amplitude_v[0], d.amplitude_v[1]);
+    let f0 = 10_000f64.clamp(d.frequency_hz[0], d.frequency_hz[1]);
+    model
+        .actuators
+        .iter()
+        .enumerate()
+        .map(|(i, a)| Subject {
+            label: format!("{}-{v0}V-{}kHz", a.actuator.name(), f0 / 1e3),
+            design: DesignPoint {
+                actuator: Some(i),
+                amplitude: v0,
+                frequency: f0,
+            },
+        })
+        .collect()
+}
+
+/// The recommended designs of an earlier run (from its report-data.json), with the designs
+/// recommended for lowest peak and lowest total SPL.
+fn run_designs(model: &Model, dir: &Path) -> Result<(Vec<Subject>, Vec<Recommended>), CliError> {
+    let data = read_report_data(dir).map_err(failure)?;
+    let mut subjects = vec![Subject::baseline()];
+    for d in &data.designs {
+        let var = |name: &str| d.variables.iter().find(|q| q.name == name).map(|q| q.value);
+        let (Some((index, _)), Some(v0), Some(f0)) =
+            (model.actuator(&d.actuator), var("V0"), var("f0"))
+        else {
+            return Err(CliError::Failure(format!(
+                "{}: design {} ({}) is not a catalogue entry with V0 and f0 of this problem",
+                dir.display(),
+                d.name,
+                d.actuator
+            )));
+        };
+        subjects.push(Subject {
+            label: d.name.clone(),
+            design: DesignPoint {
+                actuator: Some(index),
+                amplitude: v0,
+                frequency: f0,
+            },
+        });
+    }
+    let recommended = data
+        .recommended
+        .iter()
+        .filter_map(|r| {
+            let objective = match r.role {
+                Role::LowestPeak => Objective::PeakSpl,
+                Role::LowestTotal => Objective::TotalSpl,
+                _ => return None,
+            };
+            let subject = subjects.iter().position(|s| s.label == r.design)?;
+            Some(Recommended { objective, subject })
+        })
+        .collect();
+    Ok((subjects, recommended))
+}
+
+/// Runs the study with a progress bar (terminal only), returning it with its wall time.
+pub fn study_with_progress(
+    model: &Model,
+    settings: &Settings,
+    subjects: &[Subject],
+    recommended: &[Recommended],
+    quiet: bool,
+) -> Result<SensitivityRecord, CliError> {
+    let total = sensitivity::evaluation_count(settings, subjects);
+    let progress = Progress::new(total as u64, quiet);
+    let started = Instant::now();
+    let study = sensitivity::run(model, settings, subjects, recommended, &|| progress.inc(1))
+        .map_err(failure)?;
+    progress.finish("sensitivity done");
+    Ok(SensitivityRecord {
+        study,
+        wall_time_s: started.elapsed().as_secs_f64(),
+    })
+}
+
+fn print_tables(study: &SensitivityStudy) {
+    for (i, s) in study.subjects.iter().enumerate() {
+        println!("{}:", s.label);
+        let (headers, rows) = table::subject_table(study, i);
+        print!("{}", table::text_table(&headers, &rows));
+        println!();
+    }
+    let flags = study.flags();
+    if flags.is_empty() {
+        println!(
+            "no recommendation flips (tolerance {} dB)",
+            study.flip_tolerance_db
+        );
+    }
+    for f in flags {
+        println!("flag: {f}");
+    }
+}
+
+/// Runs `sensitivity`.
+pub fn run(args: &Args, quiet: bool) -> Result<(), CliError> {
+    let loaded = load(args.problem.as_ref())?;
+    let mut settings = Settings::default();
+    if let Some(keys) = &args.factors {
+        settings = settings.with_factor_keys(keys).map_err(failure)?;
+    }
+    let pool = {
+        let mut b = rayon::ThreadPoolBuilder::new();
+        if let Some(t) = args.threads {
+            b = b.num_threads(t);
+        }
+        b.build().map_err(failure)?
+    };
+    pool.install(|| -> Result<(), CliError> {
+        if !quiet {
+            eprintln!("building the model...");
+        }
+        let model = super::build_model(&loaded)?;
+        let (subjects, recommended) = match &args.designs {
+            Some(dir) => run_designs(&model, dir)?,
+            None => (paper_designs(&model), Vec::new()),
+        };
+        let record = study_with_progress(&model, &settings, &subjects, &recommended, quiet)?;
+        let study = &record.study;
+        if args.json {
+            super::print_json(&super::with_provenance(
+                &loaded,
+                serde_json::json!({ "study": study, "wall_time_s": record.wall_time_s }),
+            ))?;
+        } else {
+            print_tables(study);
+            println!(
+                "{} evaluations in {:.1} s",
+                study.evaluations, record.wall_time_s
+            );
+        }
+        if let Some(dir) = &args.out {
+            let mut out = OutputDir::create(dir).map_err(failure)?;
+            out.write_json(
+                "sensitivity.json",
+                &super::with_provenance(
+                    &loaded,
+                    serde_json::json!({ "study": study, "wall_time_s": record.wall_time_s }),
+                ),
+            )
+            .map_err(failure)?;
+            out.write("sensitivity.csv", table::csv(study).as_bytes())
+                .map_err(failure)?;
+            let figure = table::tornado(study).map_err(failure)?;
+            out.write("tornado.svg", figure.svg.as_bytes())
+                .map_err(failure)?;
+            out.write("tornado.png", &figure.png).map_err(failure)?;
+            let files = out.commit().map_err(failure)?;
+            if !quiet {
+                eprintln!("{} files in {}", files.len(), dir.display());
+            }
+        }
+        Ok(())
+    })
+}
