@@ -9,7 +9,9 @@ fn run_writes_the_report_and_report_rebuilds_it() {
     let dir = tempfile::tempdir().expect("temp dir");
     let out = dir.path().join("run");
     let status = Command::new(env!("CARGO_BIN_EXE_dither-opt"))
-        .args(["run", "--quiet", "--budget", "12", "--no-sweeps", "--out"])
+        .args(["run", "--quiet", "--budget", "12", "--no-sweeps"])
+        // One factor keeps the sensitivity study cheap: 3 x (1 + designs) evaluations.
+        .args(["--sensitivity-factors", "mu_static", "--out"])
         .arg(&out)
         .status()
         .expect("run");
@@ -23,6 +25,9 @@ fn run_writes_the_report_and_report_rebuilds_it() {
         "report.md",
         "report-data.json",
         "baseline.wav",
+        "sensitivity.csv",
+        "tornado.svg",
+        "tornado.png",
     ] {
         assert!(out.join(name).is_file(), "{name} missing");
     }
@@ -57,6 +62,28 @@ fn run_writes_the_report_and_report_rebuilds_it() {
             "{name}: peak {peak:.1} dB not in report.md"
         );
     }
+    // The sensitivity study: one factor, the baseline and every recommended design.
+    let study = &data["sensitivity_study"]["study"];
+    assert_eq!(study["rows"].as_array().map(Vec::len), Some(1));
+    assert_eq!(study["rows"][0]["factor"]["key"], "mu_static");
+    assert_eq!(
+        study["subjects"].as_array().map(Vec::len),
+        Some(designs.len() + 1)
+    );
+    assert_eq!(
+        study["evaluations"].as_u64(),
+        Some(3 * (designs.len() as u64 + 1))
+    );
+    // (Markdown escapes the underscore.)
+    for (text, key) in [(&md, "mu\\_static"), (&html, "mu_static")] {
+        assert!(text.contains("Sensitivity") && text.contains(key));
+        assert!(text.contains("Flags"), "the flags subsection");
+    }
+    assert!(md.contains("](tornado.svg)"), "tornado in report.md");
+    assert!(
+        html.contains("id=\"fig-tornado\""),
+        "tornado in report.html"
+    );
     let mut figures = 0;
     for entry in std::fs::read_dir(&out).expect("dir") {
         let path = entry.expect("entry").path();
@@ -81,6 +108,7 @@ fn run_writes_the_report_and_report_rebuilds_it() {
     assert!(figures >= 4, "only {figures} figures");
 
     std::fs::remove_file(out.join("report.html")).expect("remove");
+    std::fs::remove_file(out.join("tornado.svg")).expect("remove");
     let status = Command::new(env!("CARGO_BIN_EXE_dither-opt"))
         .arg("report")
         .arg(&out)
@@ -88,4 +116,8 @@ fn run_writes_the_report_and_report_rebuilds_it() {
         .expect("report");
     assert!(status.success());
     assert!(out.join("report.html").is_file(), "report rebuilt");
+    assert!(
+        out.join("tornado.svg").is_file(),
+        "tornado rebuilt from report-data.json"
+    );
 }

@@ -41,6 +41,9 @@ pub struct Args {
     /// search settings (kept in `<out>/.checkpoint/`; a changed problem never resumes).
     #[arg(long)]
     pub resume: bool,
+    /// The sensitivity study of the recommended designs.
+    #[command(flatten)]
+    pub sensitivity: super::sensitivity::RunArgs,
 }
 
 fn failure(e: impl std::fmt::Display) -> CliError {
@@ -384,6 +387,17 @@ pub fn run(args: &Args, quiet: bool, verbose: u8) -> Result<(), CliError> {
                 }
             }
         }
+        let studied: Vec<_> = selected
+            .iter()
+            .map(|(_, s)| (s.label.clone(), s.outcome.design))
+            .collect();
+        data.sensitivity_study = super::sensitivity::of_run(
+            &model,
+            &studied,
+            &data.recommended,
+            &args.sensitivity,
+            quiet,
+        )?;
         for w in &model.wheel.warnings {
             data.warnings.push(Warning {
                 kind: WarningKind::Other,

@@ -90,8 +90,17 @@ fn run_designs(model: &Model, dir: &Path) -> Result<(Vec<Subject>, Vec<Recommend
             },
         });
     }
-    let recommended = data
-        .recommended
+    let recommended = roles(&subjects, &data.recommended);
+    Ok((subjects, recommended))
+}
+
+/// The subjects recommended for lowest peak and lowest total SPL (the objectives checked
+/// for flips), by design name.
+fn roles(
+    subjects: &[Subject],
+    recommended: &[dither_opt::report::data::Recommendation],
+) -> Vec<Recommended> {
+    recommended
         .iter()
         .filter_map(|r| {
             let objective = match r.role {
@@ -102,8 +111,7 @@ fn run_designs(model: &Model, dir: &Path) -> Result<(Vec<Subject>, Vec<Recommend
             let subject = subjects.iter().position(|s| s.label == r.design)?;
             Some(Recommended { objective, subject })
         })
-        .collect();
-    Ok((subjects, recommended))
+        .collect()
 }
 
 /// Runs the study with a progress bar (terminal only), returning it with its wall time.
@@ -205,4 +213,59 @@ pub fn run(args: &Args, quiet: bool) -> Result<(), CliError> {
         }
         Ok(())
     })
+}
+
+/// The sensitivity options of `run`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunArgs {
+    /// Skip the one-at-a-time sensitivity study of the recommended designs.
+    #[arg(long)]
+    pub no_sensitivity: bool,
+    /// Factors of the sensitivity study, comma-separated keys (default: all; see
+    /// `dither-opt sensitivity --help`).
+    #[arg(long)]
+    pub sensitivity_factors: Option<String>,
+}
+
+/// The study of a run's recommended designs (`designs`: label and design, in report order;
+/// the lowest-peak and lowest-total recommendations are checked for flips), or `None` with
+/// `--no-sensitivity`. Logs its cost on stderr unless quiet.
+pub fn of_run(
+    model: &Model,
+    designs: &[(String, DesignPoint)],
+    recommended: &[dither_opt::report::data::Recommendation],
+    args: &RunArgs,
+    quiet: bool,
+) -> Result<Option<SensitivityRecord>, CliError> {
+    let mut settings = Settings::default();
+    if let Some(keys) = &args.sensitivity_factors {
+        settings = settings.with_factor_keys(keys).map_err(failure)?;
+    }
+    if args.no_sensitivity || !settings.in_run {
+        return Ok(None);
+    }
+    let mut subjects = vec![Subject::baseline()];
+    subjects.extend(designs.iter().map(|(label, design)| Subject {
+        label: label.clone(),
+        design: *design,
+    }));
+    let roles = roles(&subjects, recommended);
+    if !quiet {
+        eprintln!(
+            "sensitivity of {} designs to {} factors ({} evaluations)...",
+            subjects.len(),
+            settings.factors.len(),
+            sensitivity::evaluation_count(&settings, &subjects)
+        );
+    }
+    let record = study_with_progress(model, &settings, &subjects, &roles, quiet)?;
+    if !quiet {
+        eprintln!(
+            "sensitivity: {} evaluations in {:.1} s, {} flag(s)",
+            record.study.evaluations,
+            record.wall_time_s,
+            record.study.flags().len()
+        );
+    }
+    Ok(Some(record))
 }
