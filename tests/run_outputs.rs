@@ -120,4 +120,29 @@ fn run_writes_the_report_and_report_rebuilds_it() {
         out.join("tornado.svg").is_file(),
         "tornado rebuilt from report-data.json"
     );
+
+    // `sensitivity --designs` studies the run's recommended designs again (JSON on stdout).
+    let output = Command::new(env!("CARGO_BIN_EXE_dither-opt"))
+        .args([
+            "sensitivity",
+            "--quiet",
+            "--json",
+            "--factors",
+            "receiver_height",
+        ])
+        .arg("--designs")
+        .arg(&out)
+        .output()
+        .expect("sensitivity");
+    assert!(output.status.success());
+    let printed: serde_json::Value = serde_json::from_slice(&output.stdout).expect("json");
+    let subjects = printed["study"]["subjects"].as_array().expect("subjects");
+    assert_eq!(subjects.len(), designs.len() + 1);
+    for (s, d) in subjects.iter().skip(1).zip(designs) {
+        assert_eq!(s["label"], d["name"]);
+    }
+    assert_eq!(
+        printed["study"]["rows"][0]["factor"]["key"],
+        "receiver_height"
+    );
 }

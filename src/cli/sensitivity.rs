@@ -252,8 +252,8 @@ pub fn of_run(
     let roles = roles(&subjects, recommended);
     if !quiet {
         eprintln!(
-            "sensitivity of {} designs to {} factors ({} evaluations)...",
-            subjects.len(),
+            "sensitivity of the baseline and {} design(s) to {} factor(s) ({} evaluations)...",
+            subjects.len() - 1,
             settings.factors.len(),
             sensitivity::evaluation_count(&settings, &subjects)
         );

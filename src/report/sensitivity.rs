@@ -157,7 +157,7 @@ pub fn csv(study: &SensitivityStudy) -> String {
 pub fn peak_table(study: &SensitivityStudy, subject: usize) -> Sensitivity {
     let nan = |o: &Outcome| Objective::PeakSpl.of(o).unwrap_or(f64::NAN);
     Sensitivity {
-        objective: format!("peak SPL, {}", study.subjects[subject].label),
+        objective: "peak SPL".into(),
         unit: "dB".into(),
         nominal: nan(&study.nominal[subject]),
         rows: study
@@ -190,9 +190,9 @@ pub fn tornado_subjects(study: &SensitivityStudy) -> Vec<usize> {
 /// The tornado plot: Δ peak SPL at each factor's low and high value, largest swing on top,
 /// one panel for the baseline and one for the best design.
 pub fn tornado(study: &SensitivityStudy) -> Result<Figure, ReportError> {
-    let tables: Vec<Sensitivity> = tornado_subjects(study)
+    let tables: Vec<(String, Sensitivity)> = tornado_subjects(study)
         .into_iter()
-        .map(|i| peak_table(study, i))
+        .map(|i| (study.subjects[i].label.clone(), peak_table(study, i)))
         .collect();
     super::plots::tornado_panels(TORNADO, &tables)
 }

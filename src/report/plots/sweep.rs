@@ -58,6 +58,8 @@ pub fn sweep(index: usize, sweep: &Sweep) -> Result<Figure, ReportError> {
 struct TornadoDraw<'a> {
     table: &'a Sensitivity,
     order: Vec<usize>,
+    /// What the panel is of (e.g. `baseline`), shown in its caption.
+    subject: Option<&'a str>,
 }
 
 /// Tornado plot: one horizontal bar per parameter from the objective at its low value to the
@@ -74,15 +76,25 @@ pub fn tornado(table: &Sensitivity) -> Result<Figure, ReportError> {
         "tornado",
         &title,
         (1000, 620),
-        &TornadoDraw { table, order },
+        &TornadoDraw {
+            table,
+            order,
+            subject: None,
+        },
     )
 }
 
-/// Largest swing on top (the last drawn row is the top of the chart).
-fn swing_order(table: &Sensitivity) -> Vec<usize> {
+/// Largest range on top (the last drawn row is the top of the chart): the range is the
+/// extent of the row's bars, from the lowest to the highest of nominal, low and high (a row
+/// with a non-physical run, which has no bar, goes on top).
+fn range_order(table: &Sensitivity) -> Vec<usize> {
     let swing = |i: usize| {
         let r = &table.rows[i];
-        let d = (r.objective_at_high - r.objective_at_low).abs();
+        let (dl, dh) = (
+            r.objective_at_low - table.nominal,
+            r.objective_at_high - table.nominal,
+        );
+        let d = dl.max(dh).max(0.0) - dl.min(dh).min(0.0);
         if d.is_finite() {
             d
         } else {
@@ -109,20 +121,23 @@ impl Draw for TornadoStack<'_> {
     }
 }
 
-/// Tornado plots of several tables stacked in one figure named `name` (one panel per
-/// table, each with its largest swing on top; non-finite values draw no bar).
-pub fn tornado_panels(name: &str, tables: &[Sensitivity]) -> Result<Figure, ReportError> {
+/// Tornado plots of several subjects' tables stacked in one figure named `name` (one panel
+/// per `(subject, table)`, each with its largest range on top; non-finite values draw no
+/// bar).
+pub fn tornado_panels(name: &str, tables: &[(String, Sensitivity)]) -> Result<Figure, ReportError> {
     let panels = tables
         .iter()
-        .map(|table| TornadoDraw {
+        .map(|(subject, table)| TornadoDraw {
             table,
-            order: swing_order(table),
+            order: range_order(table),
+            subject: Some(subject.as_str()),
         })
         .collect();
-    let objectives: Vec<&str> = tables.iter().map(|t| t.objective.as_str()).collect();
+    let subjects: Vec<&str> = tables.iter().map(|t| t.0.as_str()).collect();
+    let objective = tables.first().map_or("", |t| t.1.objective.as_str());
     let title = format!(
-        "Sensitivity (one at a time): change from nominal of {}",
-        objectives.join("; ")
+        "Sensitivity (one at a time): change of {objective} from nominal, {}",
+        subjects.join(" and ")
     );
     let height = 60 + 420 * tables.len().max(1) as u32;
     render(name, &title, (1000, height), &TornadoStack(panels))
@@ -166,16 +181,23 @@ impl Draw for TornadoDraw<'_> {
         let label_width = ((longest as f64 * 0.55 * TICK_PX as f64) as u32 + 24).clamp(120, 500);
         let mut chart = ChartBuilder::on(root)
             .caption(
-                format!(
-                    "sensitivity of {} (nominal {:.1} {})",
-                    t.objective, t.nominal, t.unit
-                ),
+                match self.subject {
+                    Some(subject) => format!(
+                        "{subject}: {} (nominal {:.1} {})",
+                        t.objective, t.nominal, t.unit
+                    ),
+                    None => format!(
+                        "sensitivity of {} (nominal {:.1} {})",
+                        t.objective, t.nominal, t.unit
+                    ),
+                },
                 font(CAPTION_PX - 4),
             )
             .margin(16)
             .x_label_area_size(56)
             .y_label_area_size(label_width)
-            .build_cartesian_2d(x_range, -0.5..(n as f64 - 0.5))?;
+            // An empty band below the rows keeps the legend off the bars.
+            .build_cartesian_2d(x_range, -1.9..(n as f64 - 0.5))?;
         chart
             .configure_mesh()
             .x_desc(format!(
@@ -186,7 +208,7 @@ impl Draw for TornadoDraw<'_> {
             .label_style(font(TICK_PX))
             .light_line_style(GRID_COLOUR)
             .disable_y_mesh()
-            .y_labels(n)
+            .y_labels(n + 2)
             .x_label_formatter(&|v| tick_label(*v, x_span))
             .y_label_formatter(&|v| {
                 let k = v.round();
@@ -201,16 +223,17 @@ impl Draw for TornadoDraw<'_> {
         for (pos, &i) in self.order.iter().enumerate() {
             let r = &rows[i];
             let y = pos as f64;
-            for (value, colour) in [
-                (r.objective_at_low, low_colour),
-                (r.objective_at_high, high_colour),
+            // Low above high, each half the row, so bars of one sign do not hide each other.
+            for (value, colour, y0, y1) in [
+                (r.objective_at_low, low_colour, y, y + 0.38),
+                (r.objective_at_high, high_colour, y - 0.38, y),
             ] {
                 let d = value - t.nominal;
                 if !d.is_finite() {
                     continue;
                 }
                 chart.draw_series(std::iter::once(Rectangle::new(
-                    [(0.0_f64.min(d), y - 0.35), (0.0_f64.max(d), y + 0.35)],
+                    [(0.0_f64.min(d), y0), (0.0_f64.max(d), y1)],
                     colour.mix(0.8).filled(),
                 )))?;
             }
