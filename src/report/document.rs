@@ -102,9 +102,17 @@ pub fn variables_text(vars: &[super::data::Quantity]) -> String {
         .join(", ")
 }
 
-/// The run's warnings plus one per design margin below [`NEAR_LIMIT_FRACTION`].
+/// The run's warnings, the sensitivity study's flags, and one per design margin below
+/// [`NEAR_LIMIT_FRACTION`].
 pub fn all_warnings(data: &ReportData) -> Vec<Warning> {
     let mut out = data.warnings.clone();
+    // A recommendation that flips within a plausible input range must be seen (issue 10).
+    if let Some(s) = &data.sensitivity_study {
+        out.extend(s.study.flags().into_iter().map(|message| Warning {
+            kind: WarningKind::Other,
+            message: format!("sensitivity: {message}"),
+        }));
+    }
     for d in &data.designs {
         for m in &d.margins {
             let violated = m.margin() < 0.0;
