@@ -102,9 +102,17 @@ pub fn variables_text(vars: &[super::data::Quantity]) -> String {
         .join(", ")
 }
 
-/// The run's warnings plus one per design margin below [`NEAR_LIMIT_FRACTION`].
+/// The run's warnings, the sensitivity study's flags, and one per design margin below
+/// [`NEAR_LIMIT_FRACTION`].
 pub fn all_warnings(data: &ReportData) -> Vec<Warning> {
     let mut out = data.warnings.clone();
+    // A recommendation that flips within a plausible input range must be seen (issue 10).
+    if let Some(s) = &data.sensitivity_study {
+        out.extend(s.study.flags().into_iter().map(|message| Warning {
+            kind: WarningKind::Other,
+            message: format!("sensitivity: {message}"),
+        }));
+    }
     for d in &data.designs {
         for m in &d.margins {
             let violated = m.margin() < 0.0;
@@ -425,6 +433,11 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
 
     b.push(h(2, "Sensitivity"));
     match &data.sensitivity {
+        _ if data.sensitivity_study.is_some() => {
+            if let Some(record) = &data.sensitivity_study {
+                b.extend(super::sensitivity::blocks(record, figures));
+            }
+        }
         Some(s) => {
             if let Some(f) = figure_block(figures, "tornado") {
                 b.push(f);
@@ -496,6 +509,12 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
                 rows: vec![
                     vec!["evaluation budget".into(), opt(pv.evaluation_budget)],
                     vec!["evaluations".into(), opt(pv.evaluations)],
+                    vec![
+                        "sensitivity evaluations".into(),
+                        data.sensitivity_study.as_ref().map_or("-".into(), |s| {
+                            format!("{} ({:.1} s)", s.study.evaluations, s.wall_time_s)
+                        }),
+                    ],
                     vec!["seed".into(), r.seed.to_string()],
                     vec!["start (UTC)".into(), r.start_time_utc.clone()],
                     vec!["wall time".into(), format!("{:.1} s", r.wall_time_s)],
