@@ -1,20 +1,31 @@
-//! Time steps per second of the coupled simulation against the number of wheel modes, side by
-//! side with `shared/bench/sol.c` (the least work per step) at the same state size.
+//! Time steps per second of the coupled simulation against the number of wheel modes and the
+//! track model order, side by side with `shared/bench/sol.c` (the least work per step) at the
+//! same state size.
 //!
 //! `cargo bench --bench simulation`. The C kernel is compiled with `gcc -O3 -march=native`
-//! when gcc and `../shared/bench/sol.c` are present, and run once per state size in the same
-//! process, right before the Rust measurement, so that both see the same machine load.
+//! when gcc and `shared/bench/sol.c` are present (`$SOL_C` overrides the path), and run once
+//! per state size in the same process, right before the Rust measurement, so that both see
+//! the same machine load. Both are timed in CPU time (the kernel's as a child process, the
+//! integrator's as on-core time of the thread: `benches/common/cpu.rs`), not wall time,
+//! because the machine is shared.
 
 use std::path::PathBuf;
 use std::process::Command;
-use std::time::Instant;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput};
+use dither_opt::contact::FrictionLaw;
 use dither_opt::sim::reference::sol_like_system;
 use dither_opt::sim::{simulate, SimSettings};
 
+#[path = "common/cpu.rs"]
+mod cpu;
+
 const SAMPLE_RATE: f64 = 200e3;
 const TRACK_MODES: usize = 24;
+/// Wheel modes of the track-order scaling (the kernel's reference size).
+const WHEEL_MODES: usize = 40;
 
 fn settings(duration: f64) -> SimSettings {
     SimSettings {
@@ -28,12 +39,23 @@ fn settings(duration: f64) -> SimSettings {
     }
 }
 
+/// The kernel's source: `$SOL_C`, else `shared/bench/sol.c` next to the checkout (the main
+/// checkout) or one level further up (a worktree under `wt/`).
+fn sol_source() -> Option<PathBuf> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    std::env::var_os("SOL_C")
+        .map(PathBuf::from)
+        .into_iter()
+        .chain([
+            root.join("../shared/bench/sol.c"),
+            root.join("../../shared/bench/sol.c"),
+        ])
+        .find(|p| p.exists())
+}
+
 /// Builds the C kernel; `None` when gcc or the source is missing.
 fn build_sol() -> Option<PathBuf> {
-    let src = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/bench/sol.c");
-    if !src.exists() {
-        return None;
-    }
+    let src = sol_source()?;
     let out = std::env::temp_dir().join("dither-opt-sol");
     let status = Command::new("gcc")
         .args(["-O3", "-march=native", "-o"])
@@ -45,17 +67,32 @@ fn build_sol() -> Option<PathBuf> {
     status.success().then_some(out)
 }
 
-/// Steps per second of the C kernel for one simulated second.
-fn run_sol(bin: &PathBuf, wheel_modes: usize) -> Option<f64> {
+/// Simulated seconds of each C-kernel run: long enough for the 10 ms clock ticks of the
+/// child's CPU time to be within a few per cent.
+const SOL_DURATION: f64 = 40.0;
+
+/// Steps per CPU second of the C kernel (the child's user + system time from
+/// `/proc/self/stat`, so that time the core spent on other processes does not count; the
+/// kernel's own wall-clock figure where that is missing).
+fn run_sol(bin: &PathBuf, wheel_modes: usize, track_modes: usize) -> Option<f64> {
+    let cpu0 = cpu::process_times().map(|t| t.1);
     let out = Command::new(bin)
         .args([
             wheel_modes.to_string(),
-            TRACK_MODES.to_string(),
+            track_modes.to_string(),
             SAMPLE_RATE.to_string(),
-            "1.0".to_string(),
+            SOL_DURATION.to_string(),
         ])
         .output()
         .ok()?;
+    let cpu = cpu::process_times()
+        .map(|t| t.1)
+        .zip(cpu0)
+        .map(|(b, a)| b - a);
+    let steps = SOL_DURATION * SAMPLE_RATE;
+    if let Some(c) = cpu.filter(|c| *c > 0.0) {
+        return Some(steps / c);
+    }
     let text = String::from_utf8_lossy(&out.stdout);
     let field = text
         .split_whitespace()
@@ -63,13 +100,47 @@ fn run_sol(bin: &PathBuf, wheel_modes: usize) -> Option<f64> {
     field.trim_start_matches("steps/s=").parse().ok()
 }
 
-/// Steps per second of dither-opt's integrator for one simulated second.
-fn run_rust(wheel_modes: usize) -> f64 {
-    let (system, friction) = sol_like_system(wheel_modes, TRACK_MODES);
+/// A friction law that counts its evaluations (one per Newton iteration of the contact
+/// solve).
+struct Counting<F> {
+    inner: F,
+    calls: AtomicU64,
+}
+
+impl<F: FrictionLaw> FrictionLaw for Counting<F> {
+    fn coefficient(&self, creepage: f64) -> f64 {
+        self.calls.fetch_add(1, Ordering::Relaxed);
+        self.inner.coefficient(creepage)
+    }
+
+    fn slope(&self, creepage: f64) -> f64 {
+        self.calls.fetch_add(1, Ordering::Relaxed);
+        self.inner.slope(creepage)
+    }
+
+    fn coefficient_and_slope(&self, creepage: f64) -> (f64, f64) {
+        self.calls.fetch_add(1, Ordering::Relaxed);
+        self.inner.coefficient_and_slope(creepage)
+    }
+}
+
+/// Steps per on-core second of dither-opt's integrator (one simulated second per call,
+/// repeated to at least 0.3 s on-core), and the friction-law evaluations per step of the
+/// same run (counted in a second run).
+fn run_rust(wheel_modes: usize, track_modes: usize) -> (f64, f64) {
+    let (system, friction) = sol_like_system(wheel_modes, track_modes);
     let s = settings(1.0);
-    let start = Instant::now();
-    let out = simulate(&system, &friction, &s);
-    out.steps as f64 / start.elapsed().as_secs_f64()
+    let (t, out) = cpu::per_call(1, Duration::from_millis(300), || {
+        simulate(&system, &friction, &s)
+    });
+    let rate = out.steps as f64 / t.as_secs_f64();
+    let counting = Counting {
+        inner: friction,
+        calls: AtomicU64::new(0),
+    };
+    let counted = simulate(&system, &counting, &s);
+    let per_step = counting.calls.load(Ordering::Relaxed) as f64 / counted.steps.max(1) as f64;
+    (rate, per_step)
 }
 
 fn side_by_side() {
@@ -77,15 +148,31 @@ fn side_by_side() {
         eprintln!("sol.c comparison skipped: gcc or ../shared/bench/sol.c not found");
         return;
     };
-    println!("\nwheel modes + {TRACK_MODES} track, 200 kHz, 1 s simulated, same process:");
+    println!("\nwheel modes + {TRACK_MODES} track, 200 kHz, CPU time, same process:");
     println!(
-        "{:>6} {:>14} {:>14} {:>8}",
-        "modes", "sol.c steps/s", "rust steps/s", "ratio"
+        "{:>6} {:>14} {:>14} {:>8} {:>12}",
+        "modes", "sol.c steps/s", "rust steps/s", "ratio", "mu calls/st"
     );
     for modes in [10, 20, 40, 80] {
-        let c = run_sol(&sol, modes).unwrap_or(f64::NAN);
-        let r = run_rust(modes);
-        println!("{modes:>6} {c:>14.3e} {r:>14.3e} {:>8.2}", c / r);
+        let c = run_sol(&sol, modes, TRACK_MODES).unwrap_or(f64::NAN);
+        let (r, calls) = run_rust(modes, TRACK_MODES);
+        println!(
+            "{modes:>6} {c:>14.3e} {r:>14.3e} {:>8.2} {calls:>12.2}",
+            c / r
+        );
+    }
+    println!("\n{WHEEL_MODES} wheel modes + track terms, 200 kHz, CPU time, same process:");
+    println!(
+        "{:>6} {:>14} {:>14} {:>8} {:>12}",
+        "track", "sol.c steps/s", "rust steps/s", "ratio", "mu calls/st"
+    );
+    for track in [10, 20, 40, 80] {
+        let c = run_sol(&sol, WHEEL_MODES, track).unwrap_or(f64::NAN);
+        let (r, calls) = run_rust(WHEEL_MODES, track);
+        println!(
+            "{track:>6} {c:>14.3e} {r:>14.3e} {:>8.2} {calls:>12.2}",
+            c / r
+        );
     }
 }
 
@@ -95,6 +182,8 @@ fn integrator(c: &mut Criterion) {
     let steps = (duration * SAMPLE_RATE) as u64;
     group.throughput(Throughput::Elements(steps));
     group.sample_size(10);
+    group.measurement_time(Duration::from_secs(2));
+    group.warm_up_time(Duration::from_millis(500));
     for modes in [10usize, 20, 40, 80] {
         let (system, friction) = sol_like_system(modes, TRACK_MODES);
         let s = settings(duration);
@@ -105,9 +194,28 @@ fn integrator(c: &mut Criterion) {
     group.finish();
 }
 
+fn track_order(c: &mut Criterion) {
+    let mut group = c.benchmark_group("integrator");
+    let duration = 0.05;
+    let steps = (duration * SAMPLE_RATE) as u64;
+    group.throughput(Throughput::Elements(steps));
+    group.sample_size(10);
+    group.measurement_time(Duration::from_secs(2));
+    group.warm_up_time(Duration::from_millis(500));
+    for track in [10usize, 20, 40, 80] {
+        let (system, friction) = sol_like_system(WHEEL_MODES, track);
+        let s = settings(duration);
+        group.bench_with_input(BenchmarkId::new("track_order", track), &track, |b, _| {
+            b.iter(|| simulate(&system, &friction, &s))
+        });
+    }
+    group.finish();
+}
+
 fn main() {
     side_by_side();
     let mut c = Criterion::default().configure_from_args();
     integrator(&mut c);
+    track_order(&mut c);
     c.final_summary();
 }
