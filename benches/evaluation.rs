@@ -382,6 +382,26 @@ fn recording_layout(modes: usize, window: usize, steps: usize) {
         }
         black_box(unrolled[window - 1])
     });
+    // As the integrator does per run: a fresh ring (first-touch page faults) and the
+    // unrolled copy into time order (a second fresh buffer) at the end.
+    let (t_fresh, _) = best_of(REPS, || {
+        let mut ring = vec![0.0; modes * window];
+        for step in 0..steps {
+            let idx = step % window;
+            let f = black_box(step as f64 * 1e-3);
+            for (m, (b, x)) in coeff.iter().zip(&state).enumerate() {
+                ring[m * window + idx] = accel(b, x, f);
+            }
+        }
+        let start = steps % window;
+        let mut out = Vec::with_capacity(modes * window);
+        for m in 0..modes {
+            let row = &ring[m * window..(m + 1) * window];
+            out.extend_from_slice(&row[start..]);
+            out.extend_from_slice(&row[..start]);
+        }
+        black_box(out[window - 1])
+    });
     let mut ring32 = vec![0.0f32; modes * window];
     let mut unrolled32 = vec![0.0f32; modes * window];
     let (t_sample_major_f32, _) = best_of(REPS, || {
@@ -408,14 +428,21 @@ fn recording_layout(modes: usize, window: usize, steps: usize) {
     println!("|---|---:|---:|");
     for (name, t) in [
         (
-            "mode-major `[mode * window + sample]` (as now)",
+            "mode-major, fresh ring + unrolled copy per run (as `sim::simulate`)",
+            t_fresh,
+        ),
+        (
+            "mode-major `[mode * window + sample]`, ring reused",
             t_mode_major,
         ),
         (
-            "sample-major `[sample * modes + mode]` + one transpose",
+            "sample-major `[sample * modes + mode]` + one transpose, reused",
             t_sample_major,
         ),
-        ("sample-major as f32 + one transpose", t_sample_major_f32),
+        (
+            "sample-major as f32 + one transpose, reused",
+            t_sample_major_f32,
+        ),
     ] {
         println!(
             "| {name} | {:.1} | {:.2} |",
