@@ -194,7 +194,7 @@ fn profile(model: &Model, label: &str, design: &DesignPoint) {
     let blocks = system.wheel.len() + system.track.len();
     println!(
         "\n{label}: {} wheel modes + {} track terms, {} steps ({:.3} s simulated, {}), \
-         window {} samples, {} radiator taps",
+         window {} samples, {} radiator taps, face mesh {} x {} elements",
         system.wheel.len(),
         system.track.len(),
         steps,
@@ -202,6 +202,8 @@ fn profile(model: &Model, label: &str, design: &DesignPoint) {
         out.state.describe(),
         n,
         radiator.filter_taps(),
+        radiator.mesh().rings(),
+        radiator.mesh().segments(),
     );
     println!(
         "  same run without recording: {} steps; counted run: {} steps, {} friction-law calls \

@@ -74,6 +74,8 @@ struct Search {
     wall: Duration,
     cpu: f64,
     evaluations: Vec<f64>,
+    /// Batches the optimiser ran.
+    batches: u64,
 }
 
 /// The search on `threads` threads; `None` if it could not run.
@@ -98,7 +100,7 @@ fn search(model: &Model, loaded: &LoadedProblem, threads: usize) -> Option<Searc
     };
     let cpu0 = cpu::process_times().map_or(f64::NAN, |c| c.0);
     let start = Instant::now();
-    pool.install(|| optimise(&problem, options)).ok()?;
+    let result = pool.install(|| optimise(&problem, options)).ok()?;
     let wall = start.elapsed();
     let cpu = cpu::process_times().map_or(f64::NAN, |c| c.0) - cpu0;
     let evaluations = problem.durations.into_inner().ok()?;
@@ -106,6 +108,7 @@ fn search(model: &Model, loaded: &LoadedProblem, threads: usize) -> Option<Searc
         wall,
         cpu,
         evaluations,
+        batches: result.batches,
     })
 }
 
@@ -262,9 +265,11 @@ fn main() {
             let sum: f64 = s.evaluations.iter().sum();
             let longest = s.evaluations.iter().copied().fold(0.0, f64::max);
             println!(
-                "  search on {threads} thread(s): {} evaluations, on-core sum {sum:.2} s, \
-                 longest {longest:.2} s, mean {:.3} s; process CPU outside evaluations {:.2} s",
+                "  search on {threads} thread(s): {} evaluations in {} batch(es), on-core sum \
+                 {sum:.2} s, longest {longest:.2} s, mean {:.3} s; process CPU outside \
+                 evaluations {:.2} s",
                 s.evaluations.len(),
+                s.batches,
                 sum / s.evaluations.len().max(1) as f64,
                 s.cpu - sum,
             );
