@@ -265,9 +265,9 @@ fn main() {
             let sum: f64 = s.evaluations.iter().sum();
             let longest = s.evaluations.iter().copied().fold(0.0, f64::max);
             println!(
-                "  search on {threads} thread(s): {} evaluations in {} batch(es), on-core sum \
-                 {sum:.2} s, longest {longest:.2} s, mean {:.3} s; process CPU outside \
-                 evaluations {:.2} s",
+                "  search on {threads} thread(s): {} evaluations, {} trust-region batch(es) \
+                 after the initial sample, on-core sum {sum:.2} s, longest {longest:.2} s, \
+                 mean {:.3} s; process CPU outside evaluations {:.2} s",
                 s.evaluations.len(),
                 s.batches,
                 sum / s.evaluations.len().max(1) as f64,
