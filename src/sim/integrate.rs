@@ -134,6 +134,11 @@ const FORCE_TOLERANCE: f64 = 1e-12;
 /// Iteration limit of the contact solve.
 const MAX_ITERATIONS: usize = 200;
 
+thread_local! {
+    /// Each thread's modal-acceleration ring, kept between runs (see [`simulate`]).
+    static ACCEL_RING: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// The solved contact at the end of a step.
 #[derive(Debug, Clone, Copy)]
 struct ContactSolution {
@@ -335,11 +340,14 @@ pub fn simulate<F: FrictionLaw>(
     let decimation = (max_steps / settings.history_points.max(1)).max(1);
 
     let mut ring = ContactSeries::zeros(window_len);
-    let mut ring_accel = if settings.record_modal_accelerations {
-        vec![0.0; wheel.len() * window_len]
-    } else {
-        Vec::new()
-    };
+    let n_modes = wheel.len();
+    // The ring of modal accelerations is the largest buffer of a run (tens of MB); reusing
+    // the thread's last one saves the page faults of a fresh allocation per evaluation.
+    let mut ring_accel = ACCEL_RING.with(|r| std::mem::take(&mut *r.borrow_mut()));
+    ring_accel.clear();
+    if settings.record_modal_accelerations {
+        ring_accel.resize(n_modes * window_len, 0.0);
+    }
     let mut history = ContactSeries::with_capacity(max_steps / decimation + 1);
     let mut envelope = Vec::with_capacity(max_steps / chunk_len + 1);
     let mut chunk_max: f64 = 0.0;
@@ -472,7 +480,9 @@ pub fn simulate<F: FrictionLaw>(
                 let f = b.lateral * f_lat + b.vertical * f_vert + b.dither * drive;
                 let q = x[0] + b.gamma_end[0] * f;
                 let qd = x[1] + b.gamma_end[1] * f;
-                ring_accel[m * window_len + write_index] =
+                // Sample-major: one contiguous row per step (the cache-friendly order while
+                // integrating); transposed to mode-major once at the end.
+                ring_accel[write_index * n_modes + m] =
                     f - b.two_zeta_omega * qd - b.omega * b.omega * q;
             }
         }
@@ -506,16 +516,22 @@ pub fn simulate<F: FrictionLaw>(
     let start = if filled == window_len { write_index } else { 0 };
     let window = unroll(&ring, start);
     let modal_accelerations = if settings.record_modal_accelerations && filled > 0 {
-        let mut out = Vec::with_capacity(wheel.len() * filled);
-        for m in 0..wheel.len() {
-            let row = &ring_accel[m * window_len..m * window_len + filled];
-            out.extend_from_slice(&row[start..]);
-            out.extend_from_slice(&row[..start]);
+        // Transposed in tiles of samples that stay in cache while every mode is read.
+        const TILE: usize = 64;
+        let mut out = vec![0.0; n_modes * filled];
+        for k0 in (0..filled).step_by(TILE) {
+            let k1 = (k0 + TILE).min(filled);
+            for m in 0..n_modes {
+                for k in k0..k1 {
+                    out[m * filled + k] = ring_accel[((start + k) % filled) * n_modes + m];
+                }
+            }
         }
         out
     } else {
         Vec::new()
     };
+    ACCEL_RING.with(|r| *r.borrow_mut() = ring_accel);
     SimOutput {
         state,
         end_time: steps as f64 * h,
