@@ -112,3 +112,125 @@ fn fast_dither_quenches_above_the_averaged_friction_threshold() {
         );
     }
 }
+
+/// Roots of the characteristic polynomial `c[0] s^n + ... + c[n]` (eigenvalues of its
+/// companion matrix).
+fn polynomial_roots(c: &[f64]) -> Vec<nalgebra::Complex<f64>> {
+    let n = c.len() - 1;
+    let mut companion = nalgebra::DMatrix::<f64>::zeros(n, n);
+    for j in 0..n {
+        companion[(0, j)] = -c[j + 1] / c[0];
+    }
+    for i in 1..n {
+        companion[(i, i - 1)] = 1.0;
+    }
+    companion.complex_eigenvalues().iter().copied().collect()
+}
+
+/// `a * b` for polynomials in descending powers.
+fn poly_mul(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; a.len() + b.len() - 1];
+    for (i, x) in a.iter().enumerate() {
+        for (j, y) in b.iter().enumerate() {
+            out[i + j] += x * y;
+        }
+    }
+    out
+}
+
+/// The track's share in the instability. A wheel mode and one lateral rail mode joined by
+/// the linearised friction force `F = c_f (v_rail - v_wheel)`, `c_f = N mu'(gamma) / V`
+/// (Eqs 8-9): the characteristic equation is `1 + c_f (Y_w(s) + Y_r(s)) = 0` with
+/// `Y(s) = phi^2 s / (s^2 + 2 zeta omega s + omega^2)`, a quartic; its roots (closed form
+/// up to the quartic's solution) must be the stability module's eigenvalues. The rail below
+/// is made as mobile as the case study's FE track is at the (2,0) mode (|c_f| Re Y_r about
+/// 1.2): then `c_f / (1 + c_f Y_r)` has a positive real part, the wheel mode that squeals on
+/// a rigid rail is stable, and the rail mode grows instead: the mechanism that the case
+/// study's note describes.
+#[test]
+fn rail_mobility_enters_as_in_the_characteristic_equation() {
+    use dither_opt::contact::FrictionLaw;
+    use dither_opt::sim::Oscillator;
+    let model = OneModeWheel::default();
+    let wheel_damping = 1e-4;
+    let rigid = model.system(wheel_damping, 0.0, 1.0);
+    let rigid_growth = stability::analyse(&rigid, &model.friction).eigenvalues[0].growth_rate;
+    assert!(
+        rigid_growth > 0.0,
+        "the reference must squeal on a rigid rail"
+    );
+
+    let c_f = model.normal_force * model.friction.slope(model.creepage) / model.speed;
+    let omega_w = std::f64::consts::TAU * model.natural_frequency;
+    // A rail mode tuned just below the wheel mode, heavily damped like a pad-damped rail,
+    // with its mobility's real part at omega_w set to 1.2 / |c_f|.
+    let (omega_r, zeta_r) = (0.8 * omega_w, 0.3);
+    let shape_sq =
+        |s: nalgebra::Complex<f64>| s / (s * s + 2.0 * zeta_r * omega_r * s + omega_r * omega_r);
+    let unit = shape_sq(nalgebra::Complex::new(0.0, omega_w)).re;
+    let phi_r_sq = 1.2 / c_f.abs() / unit;
+    let mut coupled = rigid.clone();
+    coupled.track = vec![Oscillator {
+        natural_frequency: omega_r / std::f64::consts::TAU,
+        damping_ratio: zeta_r,
+        lateral: phi_r_sq.sqrt(),
+        vertical: 0.0,
+        dither_input: 0.0,
+    }];
+    let report = stability::analyse(&coupled, &model.friction);
+
+    let phi_w_sq = 1.0 / model.modal_mass;
+    let d_w = [1.0, 2.0 * wheel_damping * omega_w, omega_w * omega_w];
+    let d_r = [1.0, 2.0 * zeta_r * omega_r, omega_r * omega_r];
+    // D_w D_r + c_f s (phi_w^2 D_r + phi_r^2 D_w) = 0.
+    let mut quartic = poly_mul(&d_w, &d_r);
+    let coupling = poly_mul(&[c_f, 0.0], &{
+        let mut sum = [0.0; 3];
+        for k in 0..3 {
+            sum[k] = phi_w_sq * d_r[k] + phi_r_sq * d_w[k];
+        }
+        sum
+    });
+    for (k, c) in coupling.iter().enumerate() {
+        quartic[k + 1] += c;
+    }
+    let roots = polynomial_roots(&quartic);
+    for root in roots.iter().filter(|r| r.im > 0.0) {
+        let nearest = report
+            .eigenvalues
+            .iter()
+            .map(|e| {
+                let lambda =
+                    nalgebra::Complex::new(e.growth_rate, std::f64::consts::TAU * e.frequency);
+                (lambda - root).norm()
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest < 1e-6 * root.norm(),
+            "root {root} of the quartic is not an eigenvalue (nearest {nearest})"
+        );
+    }
+    // The wheel branch (the root nearest i omega_w) is stabilised; the instability moves to
+    // the rail branch, which grows because |c_f| Re Y_r > 1 there: the rail-dominated
+    // eigenvalues of the case study.
+    let wheel_branch = roots
+        .iter()
+        .filter(|r| r.im > 0.0)
+        .min_by(|a, b| {
+            let d = |r: &nalgebra::Complex<f64>| (r - nalgebra::Complex::new(0.0, omega_w)).norm();
+            d(a).total_cmp(&d(b))
+        })
+        .expect("a complex pair");
+    assert!(
+        wheel_branch.re < 0.0,
+        "wheel branch {wheel_branch} should be stable (rigid rail: +{rigid_growth:.1} 1/s)"
+    );
+    let rail_branch = roots
+        .iter()
+        .find(|r| r.im > 0.0 && *r != wheel_branch)
+        .expect("two complex pairs");
+    assert!(
+        rail_branch.re > 0.0,
+        "rail branch {rail_branch} should grow"
+    );
+}
