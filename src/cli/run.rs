@@ -417,6 +417,7 @@ pub fn run(args: &Args, quiet: bool, verbose: u8) -> Result<(), CliError> {
             &args.sensitivity,
             quiet,
         )?;
+        data.warnings.extend(louder_than_no_control(&data));
         for w in &model.wheel.warnings {
             data.warnings.push(Warning {
                 kind: WarningKind::Other,
@@ -503,4 +504,34 @@ fn evaluations_csv(result: &optimise::RunResult<DesignOutcome>) -> String {
         );
     }
     s
+}
+
+/// A warning for every recommended design that is not quieter than no control in the
+/// objective it is recommended for: the search found nothing better there, and the report
+/// must not read as if it had.
+fn louder_than_no_control(data: &ReportData) -> Vec<Warning> {
+    // A robust design is compared with no control judged the same way.
+    let base = match (&data.robust_baseline, &data.baseline) {
+        (Some(r), _) => (r.peak_spl_db, r.total_spl_db),
+        (None, Some(b)) => (b.peak_spl_db, b.total_spl_db),
+        (None, None) => return Vec::new(),
+    };
+    data.recommended_designs()
+        .into_iter()
+        .filter_map(|(role, d)| {
+            let (level, reference, what) = match role {
+                Role::LowestTotal => (d.total_spl_db, base.1, "total"),
+                _ => (d.peak_spl_db, base.0, "peak"),
+            };
+            (level >= reference).then(|| Warning {
+                kind: WarningKind::Other,
+                message: format!(
+                    "{} ({}) is not quieter than no control: {what} SPL {level:.1} dB against \
+                     {reference:.1} dB without control",
+                    d.name,
+                    role.title()
+                ),
+            })
+        })
+        .collect()
 }
