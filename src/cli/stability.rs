@@ -32,8 +32,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         report.friction_coefficient, report.friction_slope
     );
     println!(
-        "{:>12} {:>14} {:>12} {:>14}",
-        "f (Hz)", "sigma (1/s)", "zeta", "wheel mode"
+        "{:>12} {:>14} {:>12} {:>8}  mode (largest wheel share)",
+        "f (Hz)", "sigma (1/s)", "zeta", "wheel %"
     );
     let shown = if args.all {
         report.eigenvalues.len()
@@ -52,8 +52,16 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             })
             .unwrap_or_default();
         println!(
-            "{:>12.2} {:>14.4} {:>12.2e} {:>14}",
-            e.frequency, e.growth_rate, e.damping_ratio, mode
+            "{:>12.2} {:>14.4} {:>12.2e} {:>8.1}  {}",
+            e.frequency,
+            e.growth_rate,
+            e.damping_ratio,
+            100.0 * e.wheel_share,
+            if e.wheel_share < 0.5 {
+                format!("track (its wheel part: {mode})")
+            } else {
+                mode
+            }
         );
     }
     let unstable = report.unstable().count();

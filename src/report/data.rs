@@ -93,6 +93,14 @@ pub struct Eigenvalue {
     pub real_per_s: f64,
     /// Damped natural frequency ω/2π (Hz).
     pub frequency_hz: f64,
+    /// Share of the motion in the wheel's modes, 0..=1; below one half the eigenvalue is the
+    /// track's (see `sim::stability::Eigenvalue::wheel_share`).
+    #[serde(default = "one")]
+    pub wheel_share: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 /// The squeal prediction without control.

@@ -10,6 +10,9 @@ use super::plots::Figure;
 /// (a violated limit is flagged whatever its scale).
 pub const NEAR_LIMIT_FRACTION: f64 = 0.10;
 
+/// Unstable eigenvalues listed in the report (the fastest-growing ones).
+pub const SHOWN_EIGENVALUES: usize = 15;
+
 /// One block of the report.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Block {
@@ -323,24 +326,51 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
                     "No unstable eigenvalue (the linearised system is stable).",
                 ));
             } else {
+                b.push(p(
+                    "Each eigenvalue belongs to the wheel mode with the largest share of its \
+                     motion, or to the track when the wheel's share is below one half.",
+                ));
                 b.push(Block::Table {
-                    headers: ["mode (n, m)", "real part σ (1/s)", "frequency (Hz)"]
-                        .map(String::from)
-                        .to_vec(),
+                    headers: [
+                        "belongs to",
+                        "wheel share",
+                        "real part σ (1/s)",
+                        "frequency (Hz)",
+                    ]
+                    .map(String::from)
+                    .to_vec(),
                     rows: s
                         .unstable_eigenvalues
                         .iter()
+                        .take(SHOWN_EIGENVALUES)
                         .map(|e| {
+                            let mode = e
+                                .mode
+                                .map(|m| format!("({}, {})", m.n, m.m))
+                                .unwrap_or_else(|| "-".to_string());
                             vec![
-                                e.mode
-                                    .map(|m| format!("({}, {})", m.n, m.m))
-                                    .unwrap_or_else(|| "-".to_string()),
+                                if e.wheel_share < 0.5 {
+                                    format!("track (its wheel part: {mode})")
+                                } else {
+                                    mode
+                                },
+                                format!("{:.0} %", 100.0 * e.wheel_share),
                                 fmt_num(e.real_per_s),
                                 fmt_num(e.frequency_hz),
                             ]
                         })
                         .collect(),
                 });
+                let more = s
+                    .unstable_eigenvalues
+                    .len()
+                    .saturating_sub(SHOWN_EIGENVALUES);
+                if more > 0 {
+                    b.push(p(format!(
+                        "... and {more} more unstable eigenvalues (`dither-opt stability --all` \
+                         lists every eigenvalue)."
+                    )));
+                }
             }
         }
         None => b.push(missing("baseline prediction")),

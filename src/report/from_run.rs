@@ -125,6 +125,7 @@ pub fn squeal_prediction(
                 }),
             real_per_s: e.growth_rate,
             frequency_hz: e.frequency,
+            wheel_share: e.wheel_share,
         })
         .collect();
     Some(SquealPrediction {

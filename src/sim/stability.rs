@@ -21,8 +21,30 @@ pub struct Eigenvalue {
     pub frequency: f64,
     /// Equivalent damping ratio -sigma / |lambda|.
     pub damping_ratio: f64,
-    /// Index of the wheel mode nearest in frequency (the mode it belongs to), if any.
+    /// Index of the wheel mode that takes the largest share of the motion (see
+    /// [`Eigenvalue::wheel_share`]), if the system has wheel modes.
     pub wheel_mode: Option<usize>,
+    /// Share of the motion in the wheel's modes, 0..=1 (the rest is in the track's terms):
+    /// an eigenvalue with a small share is the track's, driven by the friction force at the
+    /// rail, whichever wheel mode is near it in frequency. Attributed from each oscillator's
+    /// response to a lateral force at the contact at this eigenvalue, `a_k^2 (|s|^2 +
+    /// omega_k^2) / |s^2 + 2 zeta_k omega_k s + omega_k^2|^2` (kinetic plus potential),
+    /// normalised; the normal force's share is neglected in this attribution.
+    #[serde(default)]
+    pub wheel_share: f64,
+}
+
+/// Motion of each oscillator at `lambda` under a unit lateral force (see
+/// [`Eigenvalue::wheel_share`]).
+fn lateral_energy(o: &super::system::Oscillator, lambda: nalgebra::Complex<f64>) -> f64 {
+    let omega = std::f64::consts::TAU * o.natural_frequency;
+    let d = lambda * lambda + lambda * (2.0 * o.damping_ratio * omega) + omega * omega;
+    let response = o.lateral * o.lateral / d.norm_sqr();
+    if response.is_finite() {
+        response * (lambda.norm_sqr() + omega * omega)
+    } else {
+        f64::MAX
+    }
 }
 
 /// The eigenvalues of the linearised coupled system, in decreasing growth rate.
@@ -98,21 +120,25 @@ pub fn analyse<F: FrictionLaw>(system: &CoupledSystem, friction: &F) -> Stabilit
         .filter(|l| l.im >= 0.0)
         .map(|l| {
             let frequency = l.im / std::f64::consts::TAU;
-            let wheel_mode = system
-                .wheel
+            let wheel: Vec<f64> = system.wheel.iter().map(|o| lateral_energy(o, *l)).collect();
+            let wheel_total: f64 = wheel.iter().sum();
+            let track_total: f64 = system.track.iter().map(|o| lateral_energy(o, *l)).sum();
+            let wheel_share = if wheel_total + track_total > 0.0 {
+                wheel_total / (wheel_total + track_total)
+            } else {
+                0.0
+            };
+            let wheel_mode = wheel
                 .iter()
                 .enumerate()
-                .min_by(|(_, x), (_, y)| {
-                    (x.natural_frequency - frequency)
-                        .abs()
-                        .total_cmp(&(y.natural_frequency - frequency).abs())
-                })
+                .max_by(|(_, x), (_, y)| x.total_cmp(y))
                 .map(|(i, _)| i);
             Eigenvalue {
                 growth_rate: l.re,
                 frequency,
                 damping_ratio: -l.re / l.norm(),
                 wheel_mode,
+                wheel_share,
             }
         })
         .collect();

@@ -155,6 +155,7 @@ pub fn full_data() -> ReportData {
                 mode: Some(ModeId { n: 2, m: 0 }),
                 real_per_s: 3.2,
                 frequency_hz: 365.1,
+                wheel_share: 0.98,
             }],
         }),
         designs: vec![
