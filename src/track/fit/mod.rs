@@ -18,14 +18,16 @@
 //! in the emphasis band) with clarabel. Non-negative least squares selects few poles; those
 //! that contribute are kept (at most `max_order`) and refitted.
 
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
 use nalgebra::Complex;
 use serde::{Deserialize, Serialize};
 
 use super::receptance::Receptance;
+
+mod nnls;
+mod refine;
+
+use nnls::nnls_fit;
+use refine::{PoleBounds, RefineEffort};
 
 /// One modal oscillator at the contact.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -104,6 +106,40 @@ pub struct FitSettings {
     /// Most modal terms kept per direction. Default 40.
     #[serde(default = "default_max_order")]
     pub max_order: usize,
+    /// Pole-relocation passes (Lawson reweightings, each a Levenberg-Marquardt refinement of
+    /// all frequencies, damping ratios and residues), count; 0 keeps the fixed-pole fit.
+    /// Default 6.
+    #[serde(default = "default_relocation_passes")]
+    pub relocation_passes: usize,
+    /// Levenberg-Marquardt iterations per relocation pass, count. Default 40.
+    #[serde(default = "default_relocation_iterations")]
+    pub relocation_iterations: usize,
+    /// Least damping ratio a relocated term may take, dimensionless, > 0 (keeps every term
+    /// stable). Default 1e-3.
+    #[serde(default = "default_min_zeta")]
+    pub min_damping_ratio: f64,
+    /// Magnitude error the relocation aims at, dB: points above it (times their emphasis
+    /// weight) gain weight between passes, and the passes stop once every point is below it.
+    /// Default 0.9 dB (a margin under the 1 dB of issue 5).
+    #[serde(default = "default_target_db")]
+    pub target_max_error_db: f64,
+}
+
+/// Largest damping ratio a relocated term may take (overdamped terms are still passive; the
+/// cap only keeps the parameters bounded).
+const MAX_DAMPING_RATIO: f64 = 2.0;
+
+fn default_relocation_passes() -> usize {
+    6
+}
+fn default_relocation_iterations() -> usize {
+    40
+}
+fn default_target_db() -> f64 {
+    0.9
+}
+fn default_min_zeta() -> f64 {
+    1e-3
 }
 
 fn default_ppd() -> f64 {
@@ -138,6 +174,10 @@ impl Default for FitSettings {
             emphasis_hz: default_emphasis(),
             outside_weight: default_outside(),
             max_order: default_max_order(),
+            relocation_passes: default_relocation_passes(),
+            relocation_iterations: default_relocation_iterations(),
+            min_damping_ratio: default_min_zeta(),
+            target_max_error_db: default_target_db(),
         }
     }
 }
@@ -255,8 +295,18 @@ pub fn fit_passive(
             w / h.norm()
         })
         .collect();
+    // With relocation, the fixed-pole fit leaves room for the terms relocation inserts.
+    let fixed_order = if settings.relocation_passes > 0 {
+        let frac: f64 = std::env::var("FRAC")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(0.67);
+        ((settings.max_order as f64 * frac).round() as usize).max(1)
+    } else {
+        settings.max_order
+    };
     let first = nnls_fit(&data, &weights, &candidates)?;
-    let mut kept = prune(&first, &data, settings.max_order);
+    let mut kept = prune(&first, &data, fixed_order);
     let mut terms = nnls_fit(&data, &weights, &kept)?;
     let mut best = weighted_error(&terms, &data, &weights);
     let mut offered = candidates.len();
@@ -297,11 +347,7 @@ pub fn fit_passive(
             }
         }
         offered += extended.len() - kept.len();
-        let trial_kept = prune(
-            &nnls_fit(&data, &weights, &extended)?,
-            &data,
-            settings.max_order,
-        );
+        let trial_kept = prune(&nnls_fit(&data, &weights, &extended)?, &data, fixed_order);
         let trial = nnls_fit(&data, &weights, &trial_kept)?;
         let error = weighted_error(&trial, &data, &weights);
         if error < best {
@@ -310,7 +356,39 @@ pub fn fit_passive(
             terms = trial;
         }
     }
+    let emphasis: Vec<f64> = data
+        .frequencies
+        .iter()
+        .map(|&f| {
+            if f >= settings.emphasis_hz[0] && f <= top {
+                1.0
+            } else {
+                settings.outside_weight
+            }
+        })
+        .collect();
     let terms: Vec<ModalTerm> = terms.into_iter().filter(|t| t.residue > 0.0).collect();
+    let terms = if settings.relocation_passes > 0 && !terms.is_empty() {
+        let bounds = PoleBounds {
+            frequency_hz: [low, high],
+            damping_ratio: [settings.min_damping_ratio, MAX_DAMPING_RATIO],
+        };
+        let effort = RefineEffort {
+            passes: settings.relocation_passes,
+            iterations: settings.relocation_iterations,
+        };
+        refine::refine(
+            &terms,
+            &data,
+            &emphasis,
+            bounds,
+            effort,
+            settings.target_max_error_db / (20.0 / std::f64::consts::LN_10),
+            settings.max_order,
+        )
+    } else {
+        terms
+    };
     let model = PassiveModel { terms };
     let report = report(&model, &data, offered);
     Ok((model, report))
@@ -380,81 +458,6 @@ fn spectral_peaks(data: &Receptance) -> Vec<(f64, f64)> {
         }
     }
     peaks
-}
-
-/// Non-negative weighted least squares for the residues of `terms` (clarabel QP).
-fn nnls_fit(
-    data: &Receptance,
-    weights: &[f64],
-    terms: &[ModalTerm],
-) -> Result<Vec<ModalTerm>, FitError> {
-    let n = terms.len();
-    let rows = 2 * data.frequencies.len();
-    // Columns of the real-stacked weighted basis, scaled to unit norm.
-    let mut a = vec![vec![0.0; rows]; n];
-    let mut b = vec![0.0; rows];
-    for (j, (&f, h)) in data.frequencies.iter().zip(&data.values).enumerate() {
-        let w = 2.0 * std::f64::consts::PI * f;
-        b[2 * j] = weights[j] * h.re;
-        b[2 * j + 1] = weights[j] * h.im;
-        for (k, t) in terms.iter().enumerate() {
-            let z = basis(t, w) * weights[j];
-            a[k][2 * j] = z.re;
-            a[k][2 * j + 1] = z.im;
-        }
-    }
-    let scale: Vec<f64> = a
-        .iter()
-        .map(|col| col.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-300))
-        .collect();
-    for (col, s) in a.iter_mut().zip(&scale) {
-        col.iter_mut().for_each(|x| *x /= s);
-    }
-    // P = A'A (upper triangle, column by column), q = -A'b.
-    let mut colptr = Vec::with_capacity(n + 1);
-    let mut rowval = Vec::new();
-    let mut nzval = Vec::new();
-    colptr.push(0);
-    for j in 0..n {
-        for i in 0..=j {
-            let mut v: f64 = a[i].iter().zip(&a[j]).map(|(x, y)| x * y).sum();
-            if i == j {
-                v += 1e-10;
-            }
-            rowval.push(i);
-            nzval.push(v);
-        }
-        colptr.push(rowval.len());
-    }
-    let p = CscMatrix::new(n, n, colptr, rowval, nzval);
-    let q: Vec<f64> = a
-        .iter()
-        .map(|col| -col.iter().zip(&b).map(|(x, y)| x * y).sum::<f64>())
-        .collect();
-    // x >= 0 as -x + s = 0, s in the non-negative cone.
-    let con = CscMatrix::new(n, n, (0..=n).collect(), (0..n).collect(), vec![-1.0; n]);
-    let rhs = vec![0.0; n];
-    let cones = [SupportedConeT::NonnegativeConeT(n)];
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .build()
-        .map_err(|e| FitError::Solver(format!("{e:?}")))?;
-    let mut solver = DefaultSolver::new(&p, &q, &con, &rhs, &cones, settings)
-        .map_err(|e| FitError::Solver(format!("{e:?}")))?;
-    solver.solve();
-    match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => {}
-        other => return Err(FitError::Solver(format!("{other:?}"))),
-    }
-    Ok(terms
-        .iter()
-        .zip(&solver.solution.x)
-        .zip(&scale)
-        .map(|((t, &x), s)| ModalTerm {
-            residue: (x / s).max(0.0),
-            ..*t
-        })
-        .collect())
 }
 
 fn report(model: &PassiveModel, data: &Receptance, candidates: usize) -> DirectionFitReport {

@@ -1,0 +1,305 @@
+//! Pole relocation: all natural frequencies, damping ratios and residues of the kept terms
+//! refined together by Levenberg-Marquardt (Levenberg 1944, Marquardt 1963) on the complex
+//! logarithm of the fit ratio, `ln(H_fit / H) = ln|H_fit / H| + i arg(H_fit / H)`: its real
+//! part is the magnitude error (dB / 8.686), its imaginary part the phase error (rad), so the
+//! least-squares problem is the one the accuracy criterion (dB) asks about, with the phase
+//! kept as well. The weights are updated between passes after Lawson (1961): points with a
+//! large error gain weight, which drives the least-squares fit towards the minimax one.
+//!
+//! The parameters are `ln r_k`, `ln ω_k`, `ln ζ_k`: r_k = e^{ln r_k} > 0 whatever the step,
+//! and the frequencies and damping ratios are clamped to a box (`ζ_k >= ζ_min > 0`,
+//! `ω_k` within the candidate range), so every iterate is passive and stable by construction.
+
+use nalgebra::{Complex, DMatrix, DVector};
+
+use super::{basis, ModalTerm, PassiveModel};
+use crate::track::receptance::Receptance;
+
+const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
+
+/// Largest weight a point may gain over its emphasis weight in the reweighting passes.
+const MAX_WEIGHT_GAIN: f64 = 30.0;
+
+/// Weight of the phase error (rad) against the magnitude error (neper).
+const PHASE_WEIGHT: f64 = 1.0;
+
+/// The box of the refined poles.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct PoleBounds {
+    /// Lowest and highest natural frequency, Hz.
+    pub frequency_hz: [f64; 2],
+    /// Lowest and highest damping ratio, dimensionless, lowest > 0.
+    pub damping_ratio: [f64; 2],
+}
+
+/// How hard to refine.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct RefineEffort {
+    /// Lawson reweighting passes (1: plain weighted least squares).
+    pub passes: usize,
+    /// Levenberg-Marquardt iterations per pass.
+    pub iterations: usize,
+}
+
+/// Largest weighted magnitude error `max_j c_j |ln|H_fit/H||` over the points (c_j: the
+/// emphasis weights), the figure of merit of the refinement.
+pub(super) fn weighted_max_log_error(terms: &[ModalTerm], data: &Receptance, c: &[f64]) -> f64 {
+    let model = PassiveModel {
+        terms: terms.to_vec(),
+    };
+    data.frequencies
+        .iter()
+        .zip(&data.values)
+        .zip(c)
+        .map(|((&f, h), c)| c * (model.receptance(f).norm() / h.norm()).ln().abs())
+        .fold(0.0, f64::max)
+}
+
+/// Refines `terms` against `data` with per-point emphasis weights `c` (dimensionless) towards
+/// a largest weighted magnitude error of `target` (neper); between passes, up to
+/// `max_order` in all, new terms are inserted where the fit falls short by more than the
+/// target (a lightly damped oscillator at each such local deficit: the narrow peaks of the
+/// periodic track that the fixed candidates missed). Returns the iterate of the smallest
+/// [`weighted_max_log_error`] seen (the input if none is better).
+pub(super) fn refine(
+    terms: &[ModalTerm],
+    data: &Receptance,
+    c: &[f64],
+    bounds: PoleBounds,
+    effort: RefineEffort,
+    target: f64,
+    max_order: usize,
+) -> Vec<ModalTerm> {
+    let lo = [
+        (TWO_PI * bounds.frequency_hz[0]).ln(),
+        bounds.damping_ratio[0].ln(),
+    ];
+    let hi = [
+        (TWO_PI * bounds.frequency_hz[1]).ln(),
+        bounds.damping_ratio[1].ln(),
+    ];
+    let mut x = parameters(terms, lo, hi);
+    let omega: Vec<f64> = data.frequencies.iter().map(|f| TWO_PI * f).collect();
+    let mut best = terms.to_vec();
+    let mut best_error = weighted_max_log_error(terms, data, c);
+    let mut s: Vec<f64> = c.to_vec();
+    for _ in 0..effort.passes.max(1) {
+        levenberg_marquardt(&mut x, &omega, &data.values, &s, lo, hi, effort.iterations);
+        let current = terms_of(&x);
+        let error = weighted_max_log_error(&current, data, c);
+        if error < best_error {
+            best_error = error;
+            best = current.clone();
+        }
+        if best_error <= target {
+            break;
+        }
+        // Signed weighted magnitude errors (negative: the fit is low).
+        let model = PassiveModel { terms: current };
+        let errors: Vec<f64> = data
+            .frequencies
+            .iter()
+            .zip(&data.values)
+            .zip(c)
+            .map(|((&f, h), ci)| ci * (model.receptance(f).norm() / h.norm()).ln())
+            .collect();
+        // Lawson-type update towards the target: the squared weight of every point whose
+        // weighted magnitude error exceeds the target grows in proportion to the excess, up
+        // to MAX_WEIGHT_GAIN times its emphasis weight.
+        for ((si, &ci), e) in s.iter_mut().zip(c).zip(&errors) {
+            if e.abs() > target {
+                *si = (*si * (e.abs() / target).sqrt()).min(MAX_WEIGHT_GAIN * ci);
+            }
+        }
+        // New terms at the deepest local deficits, the deepest first.
+        let mut deficits: Vec<(f64, usize)> = (0..errors.len())
+            .filter(|&j| {
+                errors[j] < -target
+                    && (j == 0 || errors[j] <= errors[j - 1])
+                    && (j + 1 == errors.len() || errors[j] <= errors[j + 1])
+            })
+            .map(|j| (errors[j], j))
+            .collect();
+        deficits.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let room = max_order.saturating_sub(x.len() / 3);
+        let mut added: Vec<ModalTerm> = Vec::new();
+        for &(e, j) in deficits.iter().take(room) {
+            let (f, h) = (data.frequencies[j], data.values[j]);
+            let wk = TWO_PI * f;
+            // At resonance |r / (2ζω_k²)| fills the deficit |H| (e^{|e|} − 1).
+            added.push(ModalTerm {
+                natural_frequency: f,
+                damping_ratio: INSERTED_DAMPING_RATIO,
+                residue: 2.0 * INSERTED_DAMPING_RATIO * wk * wk * h.norm() * ((-e).exp() - 1.0),
+            });
+        }
+        if !added.is_empty() {
+            let mut all = terms_of(&x);
+            all.extend(added);
+            x = parameters(&all, lo, hi);
+        }
+    }
+    best
+}
+
+/// Damping ratio of an inserted term (of the order of the rail's: loss factor 0.02).
+const INSERTED_DAMPING_RATIO: f64 = 0.01;
+
+/// `[ln r_k, ln ω_k, ln ζ_k]` per term, clamped to the box.
+fn parameters(terms: &[ModalTerm], lo: [f64; 2], hi: [f64; 2]) -> DVector<f64> {
+    let mut x = DVector::zeros(3 * terms.len());
+    for (k, t) in terms.iter().enumerate() {
+        x[3 * k] = t.residue.max(f64::MIN_POSITIVE).ln();
+        x[3 * k + 1] = (TWO_PI * t.natural_frequency).ln().clamp(lo[0], hi[0]);
+        x[3 * k + 2] = t.damping_ratio.ln().clamp(lo[1], hi[1]);
+    }
+    x
+}
+
+/// Levenberg-Marquardt with Marquardt's diagonal scaling on the weighted log residuals,
+/// projected on the box of frequencies and damping ratios, `iterations` at most.
+fn levenberg_marquardt(
+    x: &mut DVector<f64>,
+    omega: &[f64],
+    target: &[Complex<f64>],
+    s: &[f64],
+    lo: [f64; 2],
+    hi: [f64; 2],
+    iterations: usize,
+) {
+    let n = x.len() / 3;
+    let mut work = Workspace::new(omega.len(), n);
+    let mut lambda = 1e-3;
+    let mut cost = work.evaluate(x, omega, target, s, true);
+    for _ in 0..iterations {
+        let mut a = work.jac.tr_mul(&work.jac);
+        let mut g = work.jac.tr_mul(&work.res);
+        // Active set: a frequency or damping ratio on its bound whose descent direction
+        // points out of the box is held there for this step.
+        for i in (0..3 * n).filter(|i| i % 3 != 0) {
+            let (l, h) = if i % 3 == 1 {
+                (lo[0], hi[0])
+            } else {
+                (lo[1], hi[1])
+            };
+            if (x[i] <= l && g[i] > 0.0) || (x[i] >= h && g[i] < 0.0) {
+                a.row_mut(i).fill(0.0);
+                a.column_mut(i).fill(0.0);
+                a[(i, i)] = 1.0;
+                g[i] = 0.0;
+            }
+        }
+        let mut improved = false;
+        // Marquardt's damping: raise λ until a step lowers the cost.
+        for _ in 0..12 {
+            let mut m = a.clone();
+            for i in 0..3 * n {
+                m[(i, i)] += lambda * a[(i, i)].max(1e-12);
+            }
+            let Some(chol) = m.cholesky() else {
+                lambda *= 4.0;
+                continue;
+            };
+            let mut trial = &*x - chol.solve(&g);
+            clamp(&mut trial, lo, hi);
+            let trial_cost = work.evaluate(&trial, omega, target, s, false);
+            if trial_cost < cost {
+                let relative = (cost - trial_cost) / cost;
+                *x = trial;
+                cost = trial_cost;
+                lambda = (lambda / 3.0).max(1e-9);
+                improved = relative > 1e-6;
+                break;
+            }
+            lambda *= 4.0;
+        }
+        if !improved {
+            break;
+        }
+        work.evaluate(x, omega, target, s, true);
+    }
+}
+
+fn clamp(x: &mut DVector<f64>, lo: [f64; 2], hi: [f64; 2]) {
+    for k in 0..x.len() / 3 {
+        x[3 * k + 1] = x[3 * k + 1].clamp(lo[0], hi[0]);
+        x[3 * k + 2] = x[3 * k + 2].clamp(lo[1], hi[1]);
+    }
+}
+
+fn terms_of(x: &DVector<f64>) -> Vec<ModalTerm> {
+    (0..x.len() / 3)
+        .map(|k| ModalTerm {
+            natural_frequency: x[3 * k + 1].exp() / TWO_PI,
+            damping_ratio: x[3 * k + 2].exp(),
+            residue: x[3 * k].exp(),
+        })
+        .collect()
+}
+
+/// Residuals and Jacobian, reused across iterations.
+struct Workspace {
+    res: DVector<f64>,
+    jac: DMatrix<f64>,
+    fit: Vec<Complex<f64>>,
+}
+
+impl Workspace {
+    fn new(points: usize, terms: usize) -> Self {
+        Self {
+            res: DVector::zeros(2 * points),
+            jac: DMatrix::zeros(2 * points, 3 * terms),
+            fit: vec![Complex::new(0.0, 0.0); points],
+        }
+    }
+
+    /// Fills the residuals `s_j ln(H_fit/H)` (real, imaginary) and, with `jacobian`, their
+    /// derivatives; returns the cost Σ res².
+    fn evaluate(
+        &mut self,
+        x: &DVector<f64>,
+        omega: &[f64],
+        target: &[Complex<f64>],
+        s: &[f64],
+        jacobian: bool,
+    ) -> f64 {
+        let n = x.len() / 3;
+        for (j, &w) in omega.iter().enumerate() {
+            let mut h = Complex::new(0.0, 0.0);
+            for k in 0..n {
+                h += x[3 * k].exp() * basis_at(x, k, w);
+            }
+            self.fit[j] = h;
+            let z = (h / target[j]).ln();
+            self.res[2 * j] = s[j] * z.re;
+            self.res[2 * j + 1] = s[j] * PHASE_WEIGHT * z.im;
+            if jacobian {
+                for k in 0..n {
+                    let r = x[3 * k].exp();
+                    let wk = x[3 * k + 1].exp();
+                    let zeta = x[3 * k + 2].exp();
+                    let b = basis_at(x, k, w);
+                    // H_k = r b, b = 1/D, D = ω_k² − ω² + 2iζω_kω.
+                    let d_ln_r = r * b;
+                    let d_ln_w = -r * b * b * Complex::new(2.0 * wk * wk, 2.0 * zeta * wk * w);
+                    let d_ln_zeta = -r * b * b * Complex::new(0.0, 2.0 * zeta * wk * w);
+                    for (i, d) in [d_ln_r, d_ln_w, d_ln_zeta].into_iter().enumerate() {
+                        let dz = d / h * s[j];
+                        self.jac[(2 * j, 3 * k + i)] = dz.re;
+                        self.jac[(2 * j + 1, 3 * k + i)] = PHASE_WEIGHT * dz.im;
+                    }
+                }
+            }
+        }
+        self.res.norm_squared()
+    }
+}
+
+fn basis_at(x: &DVector<f64>, k: usize, w: f64) -> Complex<f64> {
+    let t = ModalTerm {
+        natural_frequency: x[3 * k + 1].exp() / TWO_PI,
+        damping_ratio: x[3 * k + 2].exp(),
+        residue: 1.0,
+    };
+    basis(&t, w)
+}
