@@ -83,35 +83,45 @@ fn basis(t: &ModalTerm, w: f64) -> Complex<f64> {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FitSettings {
-    /// Candidate natural frequencies per decade, 1/decade. Default 8.
+    /// Candidate natural frequencies per decade of the fixed-pole start, 1/decade. Default 16.
     #[serde(default = "default_ppd")]
     pub poles_per_decade: f64,
     /// Damping ratios tried at each candidate frequency, dimensionless. Default
-    /// [0.01, 0.04, 0.15, 0.5] (rail loss ~0.01; pad-damped rail-on-pad resonance ~0.3-0.5).
+    /// [0.003, 0.01, 0.03, 0.1, 0.3, 1.0] (sharp pinned-pinned and periodic-support peaks
+    /// below the rail's loss ~0.01; pad-damped rail-on-pad resonance ~0.3-0.5; overdamped
+    /// terms for the smooth stiffness of the modes above the band).
     #[serde(default = "default_zetas")]
     pub damping_ratios: Vec<f64>,
     /// Lowest candidate frequency as a fraction of the band's lower edge. Default 0.25.
     #[serde(default = "default_low")]
     pub lowest_pole_fraction: f64,
-    /// Highest candidate frequency as a multiple of the band top. Default 3.
+    /// Highest natural frequency of any term (candidate or relocated) as a multiple of the
+    /// band top, >= 1. Default 1.25: a few terms just above the band carry the residual
+    /// stiffness of the modes above it (with every pole at or below the top, the fit cannot
+    /// get within 2-4 dB near the top, even with 200 terms), while terms far above the band
+    /// are not constrained by the receptance and, with a falling friction law, gave spurious
+    /// fast-growing eigenvalues (27-60 kHz with a multiple of 3).
     #[serde(default = "default_high")]
     pub highest_pole_multiple: f64,
     /// Band of full weight [low, high], Hz (wheel modes and dither); the top is raised to the
-    /// fitted band's top. Default [300, 20000] Hz.
+    /// fitted band's top. Default [100, 20000] Hz (issue 5's accuracy band).
     #[serde(default = "default_emphasis")]
     pub emphasis_hz: [f64; 2],
     /// Relative weight outside the emphasis band. Default 0.3.
     #[serde(default = "default_outside")]
     pub outside_weight: f64,
-    /// Most modal terms kept per direction. Default 40.
+    /// Most modal terms kept per direction (the simulation cost is linear in it), count.
+    /// Default 60. With relocation the fixed-pole start keeps two thirds of it and the
+    /// relocation inserts the rest where the fit falls short.
     #[serde(default = "default_max_order")]
     pub max_order: usize,
-    /// Pole-relocation passes (Lawson reweightings, each a Levenberg-Marquardt refinement of
-    /// all frequencies, damping ratios and residues), count; 0 keeps the fixed-pole fit.
-    /// Default 6.
+    /// Pole-relocation passes, count: each a Levenberg-Marquardt refinement of all
+    /// frequencies, damping ratios and residues, then a reweighting of the points above the
+    /// target and new terms at the deepest deficits ([`fit_passive`]). 0 keeps the fixed-pole
+    /// fit. Default 20 (the case study reaches the target in 5-20).
     #[serde(default = "default_relocation_passes")]
     pub relocation_passes: usize,
-    /// Levenberg-Marquardt iterations per relocation pass, count. Default 40.
+    /// Levenberg-Marquardt iterations per relocation pass at most, count. Default 30.
     #[serde(default = "default_relocation_iterations")]
     pub relocation_iterations: usize,
     /// Least damping ratio a relocated term may take, dimensionless, > 0 (keeps every term
@@ -125,15 +135,28 @@ pub struct FitSettings {
     pub target_max_error_db: f64,
 }
 
+/// Largest peak mobility of one relocated term over the largest mobility |ωH| of the target.
+const PEAK_MOBILITY_FACTOR: f64 = 2.0;
+
+/// Largest |ωH| of `data` from `from_hz` up, s/kg (above the band top: over its top octave).
+fn peak_mobility(data: &Receptance, from_hz: f64) -> f64 {
+    data.frequencies
+        .iter()
+        .zip(&data.values)
+        .filter(|(f, _)| **f >= from_hz)
+        .map(|(f, h)| 2.0 * std::f64::consts::PI * f * h.norm())
+        .fold(0.0, f64::max)
+}
+
 /// Largest damping ratio a relocated term may take (overdamped terms are still passive; the
 /// cap only keeps the parameters bounded).
 const MAX_DAMPING_RATIO: f64 = 2.0;
 
 fn default_relocation_passes() -> usize {
-    6
+    20
 }
 fn default_relocation_iterations() -> usize {
-    40
+    30
 }
 fn default_target_db() -> f64 {
     0.9
@@ -143,25 +166,25 @@ fn default_min_zeta() -> f64 {
 }
 
 fn default_ppd() -> f64 {
-    8.0
+    16.0
 }
 fn default_zetas() -> Vec<f64> {
-    vec![0.01, 0.04, 0.15, 0.5]
+    vec![0.003, 0.01, 0.03, 0.1, 0.3, 1.0]
 }
 fn default_low() -> f64 {
     0.25
 }
 fn default_high() -> f64 {
-    3.0
+    1.25
 }
 fn default_emphasis() -> [f64; 2] {
-    [300.0, 20_000.0]
+    [100.0, 20_000.0]
 }
 fn default_outside() -> f64 {
     0.3
 }
 fn default_max_order() -> usize {
-    40
+    60
 }
 
 impl Default for FitSettings {
@@ -297,11 +320,7 @@ pub fn fit_passive(
         .collect();
     // With relocation, the fixed-pole fit leaves room for the terms relocation inserts.
     let fixed_order = if settings.relocation_passes > 0 {
-        let frac: f64 = std::env::var("FRAC")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(0.67);
-        ((settings.max_order as f64 * frac).round() as usize).max(1)
+        (2 * settings.max_order).div_ceil(3).max(1)
     } else {
         settings.max_order
     };
@@ -372,6 +391,11 @@ pub fn fit_passive(
         let bounds = PoleBounds {
             frequency_hz: [low, high],
             damping_ratio: [settings.min_damping_ratio, MAX_DAMPING_RATIO],
+            peak_mobility: [
+                PEAK_MOBILITY_FACTOR * peak_mobility(&data, 0.0),
+                PEAK_MOBILITY_FACTOR * peak_mobility(&data, 0.5 * band_hz[1]),
+            ],
+            band_top_hz: band_hz[1],
         };
         let effort = RefineEffort {
             passes: settings.relocation_passes,
@@ -389,6 +413,21 @@ pub fn fit_passive(
     } else {
         terms
     };
+    if std::env::var("DBGT").is_ok() {
+        let mut sum = 0.0;
+        for t in &terms {
+            sum += t.residue;
+            eprintln!(
+                "DBGT f {:9.1} zeta {:.4} r {:.3e} peak mob {:.3e}",
+                t.natural_frequency,
+                t.damping_ratio,
+                t.residue,
+                t.residue
+                    / (2.0 * t.damping_ratio * 2.0 * std::f64::consts::PI * t.natural_frequency)
+            );
+        }
+        eprintln!("DBGT sum r {sum:.3e}");
+    }
     let model = PassiveModel { terms };
     let report = report(&model, &data, offered);
     Ok((model, report))

@@ -12,7 +12,7 @@
 
 use nalgebra::{Complex, DMatrix, DVector};
 
-use super::{basis, ModalTerm, PassiveModel};
+use super::{ModalTerm, PassiveModel};
 use crate::track::receptance::Receptance;
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
@@ -30,6 +30,80 @@ pub(super) struct PoleBounds {
     pub frequency_hz: [f64; 2],
     /// Lowest and highest damping ratio, dimensionless, lowest > 0.
     pub damping_ratio: [f64; 2],
+    /// Largest peak mobility `r_k / (2 ζ_k ω_k)` of any one term, s/kg: terms near or above
+    /// the band top are constrained by the receptance on one side only, and without this cap
+    /// the relocation parks a lightly damped term with a large residue at the highest
+    /// frequency allowed (a resonance hundreds of times the track's mobility, the source of
+    /// spurious squeal eigenvalues there). First for terms in the band, second for terms
+    /// above its top.
+    pub peak_mobility: [f64; 2],
+    /// The band top, Hz: terms above it take the second mobility cap.
+    pub band_top_hz: f64,
+}
+
+/// The feasible set in the log parameters: a box on `ln ω_k`, `ln ζ_k` and the half-space
+/// `ln r_k − ln ζ_k − ln ω_k <= ln(2 Y_max)` (the peak-mobility cap).
+#[derive(Debug, Clone, Copy)]
+struct Feasible {
+    lo: [f64; 2],
+    hi: [f64; 2],
+    ln_two_mobility: [f64; 2],
+    ln_band_top: f64,
+}
+
+impl Feasible {
+    fn new(bounds: &PoleBounds) -> Self {
+        Self {
+            lo: [
+                (TWO_PI * bounds.frequency_hz[0]).ln(),
+                bounds.damping_ratio[0].ln(),
+            ],
+            hi: [
+                (TWO_PI * bounds.frequency_hz[1]).ln(),
+                bounds.damping_ratio[1].ln(),
+            ],
+            ln_two_mobility: bounds.peak_mobility.map(|y| (2.0 * y).ln()),
+            ln_band_top: (TWO_PI * bounds.band_top_hz).ln(),
+        }
+    }
+
+    /// Projects `x` into the set: frequencies and damping ratios clamped to the box, then a
+    /// term above the mobility cap gets more damping, and a smaller residue if the damping
+    /// is at its top.
+    fn project(&self, x: &mut DVector<f64>) {
+        for k in 0..x.len() / 3 {
+            x[3 * k + 1] = x[3 * k + 1].clamp(self.lo[0], self.hi[0]);
+            x[3 * k + 2] = x[3 * k + 2].clamp(self.lo[1], self.hi[1]);
+            let excess = self.excess(x, k);
+            if excess > 0.0 {
+                let raise = excess.min(self.hi[1] - x[3 * k + 2]);
+                x[3 * k + 2] += raise;
+                x[3 * k] -= excess - raise;
+            }
+        }
+    }
+
+    /// `ln(r_k / (2 ζ_k ω_k)) − ln(cap)`: positive above the cap.
+    fn excess(&self, x: &DVector<f64>, k: usize) -> f64 {
+        let cap = if x[3 * k + 1] > self.ln_band_top {
+            self.ln_two_mobility[1]
+        } else {
+            self.ln_two_mobility[0]
+        };
+        x[3 * k] - x[3 * k + 2] - x[3 * k + 1] - cap
+    }
+
+    /// True when parameter `i` sits on a bound that its descent direction `-g` leaves.
+    fn holds(&self, x: &DVector<f64>, i: usize, g: f64) -> bool {
+        let k = i / 3;
+        let on_cap = self.excess(x, k) >= -1e-12;
+        match i % 3 {
+            // Raising r_k (g < 0) pushes into the cap.
+            0 => on_cap && g < 0.0,
+            1 => (x[i] <= self.lo[0] && g > 0.0) || (x[i] >= self.hi[0] && g < 0.0),
+            _ => (x[i] <= self.lo[1] && g > 0.0) || (x[i] >= self.hi[1] && g < 0.0),
+        }
+    }
 }
 
 /// How hard to refine.
@@ -70,28 +144,37 @@ pub(super) fn refine(
     target: f64,
     max_order: usize,
 ) -> Vec<ModalTerm> {
-    let lo = [
-        (TWO_PI * bounds.frequency_hz[0]).ln(),
-        bounds.damping_ratio[0].ln(),
-    ];
-    let hi = [
-        (TWO_PI * bounds.frequency_hz[1]).ln(),
-        bounds.damping_ratio[1].ln(),
-    ];
-    let mut x = parameters(terms, lo, hi);
+    let feasible = Feasible::new(&bounds);
+    let mut x = parameters(terms, &feasible);
     let omega: Vec<f64> = data.frequencies.iter().map(|f| TWO_PI * f).collect();
     let mut best = terms.to_vec();
     let mut best_error = weighted_max_log_error(terms, data, c);
     let mut s: Vec<f64> = c.to_vec();
+    let mut stalled = 0;
     for _ in 0..effort.passes.max(1) {
-        levenberg_marquardt(&mut x, &omega, &data.values, &s, lo, hi, effort.iterations);
+        levenberg_marquardt(
+            &mut x,
+            &omega,
+            &data.values,
+            &s,
+            &feasible,
+            effort.iterations,
+        );
         let current = terms_of(&x);
         let error = weighted_max_log_error(&current, data, c);
+        if std::env::var("DBG").is_ok() {
+            eprintln!("DBG pass order {} max {:.3} dB", x.len() / 3, error * 8.686);
+        }
+        if x.len() / 3 >= max_order && error > (1.0 - STALL) * best_error {
+            stalled += 1;
+        } else {
+            stalled = 0;
+        }
         if error < best_error {
             best_error = error;
             best = current.clone();
         }
-        if best_error <= target {
+        if best_error <= target || stalled >= PATIENCE {
             break;
         }
         // Signed weighted magnitude errors (negative: the fit is low).
@@ -103,12 +186,12 @@ pub(super) fn refine(
             .zip(c)
             .map(|((&f, h), ci)| ci * (model.receptance(f).norm() / h.norm()).ln())
             .collect();
-        // Lawson-type update towards the target: the squared weight of every point whose
-        // weighted magnitude error exceeds the target grows in proportion to the excess, up
-        // to MAX_WEIGHT_GAIN times its emphasis weight.
+        // Lawson-type update towards the target: the weight of every point whose weighted
+        // magnitude error exceeds the target is multiplied by the excess ratio, up to
+        // MAX_WEIGHT_GAIN times its emphasis weight.
         for ((si, &ci), e) in s.iter_mut().zip(c).zip(&errors) {
             if e.abs() > target {
-                *si = (*si * (e.abs() / target).sqrt()).min(MAX_WEIGHT_GAIN * ci);
+                *si = (*si * e.abs() / target).min(MAX_WEIGHT_GAIN * ci);
             }
         }
         // New terms at the deepest local deficits, the deepest first.
@@ -136,23 +219,29 @@ pub(super) fn refine(
         if !added.is_empty() {
             let mut all = terms_of(&x);
             all.extend(added);
-            x = parameters(&all, lo, hi);
+            x = parameters(&all, &feasible);
         }
     }
     best
 }
 
+/// Relative fall of the largest error below which a pass at full order counts as stalled.
+const STALL: f64 = 2e-3;
+/// Stalled passes in a row that end the relocation.
+const PATIENCE: usize = 3;
+
 /// Damping ratio of an inserted term (of the order of the rail's: loss factor 0.02).
 const INSERTED_DAMPING_RATIO: f64 = 0.01;
 
-/// `[ln r_k, ln ω_k, ln ζ_k]` per term, clamped to the box.
-fn parameters(terms: &[ModalTerm], lo: [f64; 2], hi: [f64; 2]) -> DVector<f64> {
+/// `[ln r_k, ln ω_k, ln ζ_k]` per term, projected into the feasible set.
+fn parameters(terms: &[ModalTerm], feasible: &Feasible) -> DVector<f64> {
     let mut x = DVector::zeros(3 * terms.len());
     for (k, t) in terms.iter().enumerate() {
         x[3 * k] = t.residue.max(f64::MIN_POSITIVE).ln();
-        x[3 * k + 1] = (TWO_PI * t.natural_frequency).ln().clamp(lo[0], hi[0]);
-        x[3 * k + 2] = t.damping_ratio.ln().clamp(lo[1], hi[1]);
+        x[3 * k + 1] = (TWO_PI * t.natural_frequency).ln();
+        x[3 * k + 2] = t.damping_ratio.ln();
     }
+    feasible.project(&mut x);
     x
 }
 
@@ -163,8 +252,7 @@ fn levenberg_marquardt(
     omega: &[f64],
     target: &[Complex<f64>],
     s: &[f64],
-    lo: [f64; 2],
-    hi: [f64; 2],
+    feasible: &Feasible,
     iterations: usize,
 ) {
     let n = x.len() / 3;
@@ -172,17 +260,12 @@ fn levenberg_marquardt(
     let mut lambda = 1e-3;
     let mut cost = work.evaluate(x, omega, target, s, true);
     for _ in 0..iterations {
-        let mut a = work.jac.tr_mul(&work.jac);
-        let mut g = work.jac.tr_mul(&work.res);
-        // Active set: a frequency or damping ratio on its bound whose descent direction
-        // points out of the box is held there for this step.
-        for i in (0..3 * n).filter(|i| i % 3 != 0) {
-            let (l, h) = if i % 3 == 1 {
-                (lo[0], hi[0])
-            } else {
-                (lo[1], hi[1])
-            };
-            if (x[i] <= l && g[i] > 0.0) || (x[i] >= h && g[i] < 0.0) {
+        let mut a = work.normal.clone();
+        let mut g = work.gradient.clone();
+        // Active set: a parameter on a bound that its descent direction leaves is held
+        // there for this step.
+        for i in 0..3 * n {
+            if feasible.holds(x, i, g[i]) {
                 a.row_mut(i).fill(0.0);
                 a.column_mut(i).fill(0.0);
                 a[(i, i)] = 1.0;
@@ -201,7 +284,7 @@ fn levenberg_marquardt(
                 continue;
             };
             let mut trial = &*x - chol.solve(&g);
-            clamp(&mut trial, lo, hi);
+            feasible.project(&mut trial);
             let trial_cost = work.evaluate(&trial, omega, target, s, false);
             if trial_cost < cost {
                 let relative = (cost - trial_cost) / cost;
@@ -220,13 +303,6 @@ fn levenberg_marquardt(
     }
 }
 
-fn clamp(x: &mut DVector<f64>, lo: [f64; 2], hi: [f64; 2]) {
-    for k in 0..x.len() / 3 {
-        x[3 * k + 1] = x[3 * k + 1].clamp(lo[0], hi[0]);
-        x[3 * k + 2] = x[3 * k + 2].clamp(lo[1], hi[1]);
-    }
-}
-
 fn terms_of(x: &DVector<f64>) -> Vec<ModalTerm> {
     (0..x.len() / 3)
         .map(|k| ModalTerm {
@@ -237,11 +313,19 @@ fn terms_of(x: &DVector<f64>) -> Vec<ModalTerm> {
         .collect()
 }
 
-/// Residuals and Jacobian, reused across iterations.
+/// Residuals, Jacobian and normal equations, reused across iterations.
 struct Workspace {
     res: DVector<f64>,
     jac: DMatrix<f64>,
-    fit: Vec<Complex<f64>>,
+    jac_t: DMatrix<f64>,
+    /// `Jᵀ J`.
+    normal: DMatrix<f64>,
+    /// `Jᵀ res`.
+    gradient: DVector<f64>,
+    /// `(r_k, ω_k, ζ_k)` of the point evaluated.
+    terms: Vec<(f64, f64, f64)>,
+    /// `1 / D_k(ω_j)` for the current point.
+    bases: Vec<Complex<f64>>,
 }
 
 impl Workspace {
@@ -249,12 +333,16 @@ impl Workspace {
         Self {
             res: DVector::zeros(2 * points),
             jac: DMatrix::zeros(2 * points, 3 * terms),
-            fit: vec![Complex::new(0.0, 0.0); points],
+            jac_t: DMatrix::zeros(3 * terms, 2 * points),
+            normal: DMatrix::zeros(3 * terms, 3 * terms),
+            gradient: DVector::zeros(3 * terms),
+            terms: vec![(0.0, 0.0, 0.0); terms],
+            bases: vec![Complex::new(0.0, 0.0); terms],
         }
     }
 
     /// Fills the residuals `s_j ln(H_fit/H)` (real, imaginary) and, with `jacobian`, their
-    /// derivatives; returns the cost Σ res².
+    /// derivatives and the normal equations; returns the cost Σ res².
     fn evaluate(
         &mut self,
         x: &DVector<f64>,
@@ -263,43 +351,38 @@ impl Workspace {
         s: &[f64],
         jacobian: bool,
     ) -> f64 {
-        let n = x.len() / 3;
+        for (k, t) in self.terms.iter_mut().enumerate() {
+            *t = (x[3 * k].exp(), x[3 * k + 1].exp(), x[3 * k + 2].exp());
+        }
         for (j, &w) in omega.iter().enumerate() {
             let mut h = Complex::new(0.0, 0.0);
-            for k in 0..n {
-                h += x[3 * k].exp() * basis_at(x, k, w);
+            for (b, &(r, wk, zeta)) in self.bases.iter_mut().zip(&self.terms) {
+                *b = Complex::new(1.0, 0.0) / Complex::new(wk * wk - w * w, 2.0 * zeta * wk * w);
+                h += r * *b;
             }
-            self.fit[j] = h;
             let z = (h / target[j]).ln();
             self.res[2 * j] = s[j] * z.re;
             self.res[2 * j + 1] = s[j] * PHASE_WEIGHT * z.im;
             if jacobian {
-                for k in 0..n {
-                    let r = x[3 * k].exp();
-                    let wk = x[3 * k + 1].exp();
-                    let zeta = x[3 * k + 2].exp();
-                    let b = basis_at(x, k, w);
-                    // H_k = r b, b = 1/D, D = ω_k² − ω² + 2iζω_kω.
-                    let d_ln_r = r * b;
-                    let d_ln_w = -r * b * b * Complex::new(2.0 * wk * wk, 2.0 * zeta * wk * w);
-                    let d_ln_zeta = -r * b * b * Complex::new(0.0, 2.0 * zeta * wk * w);
+                let scale = Complex::new(s[j], 0.0) / h;
+                for (k, (b, &(r, wk, zeta))) in self.bases.iter().zip(&self.terms).enumerate() {
+                    // H_k = r b, b = 1/D, D = ω_k² − ω² + 2iζω_kω: d(ln H)/dp = (dH_k/dp) / H.
+                    let d_ln_r = r * b * scale;
+                    let rb2 = -r * b * b * scale;
+                    let d_ln_w = rb2 * Complex::new(2.0 * wk * wk, 2.0 * zeta * wk * w);
+                    let d_ln_zeta = rb2 * Complex::new(0.0, 2.0 * zeta * wk * w);
                     for (i, d) in [d_ln_r, d_ln_w, d_ln_zeta].into_iter().enumerate() {
-                        let dz = d / h * s[j];
-                        self.jac[(2 * j, 3 * k + i)] = dz.re;
-                        self.jac[(2 * j + 1, 3 * k + i)] = PHASE_WEIGHT * dz.im;
+                        self.jac[(2 * j, 3 * k + i)] = d.re;
+                        self.jac[(2 * j + 1, 3 * k + i)] = PHASE_WEIGHT * d.im;
                     }
                 }
             }
         }
+        if jacobian {
+            self.jac.transpose_to(&mut self.jac_t);
+            self.jac_t.mul_to(&self.jac, &mut self.normal);
+            self.jac_t.mul_to(&self.res, &mut self.gradient);
+        }
         self.res.norm_squared()
     }
-}
-
-fn basis_at(x: &DVector<f64>, k: usize, w: f64) -> Complex<f64> {
-    let t = ModalTerm {
-        natural_frequency: x[3 * k + 1].exp() / TWO_PI,
-        damping_ratio: x[3 * k + 2].exp(),
-        residue: 1.0,
-    };
-    basis(&t, w)
 }
