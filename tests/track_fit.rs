@@ -28,40 +28,78 @@ fn max_db(model: &PassiveModel, target: &Receptance, low: f64, high: f64) -> f64
         .fold(0.0, f64::max)
 }
 
-/// The case-study fit over 50 Hz - 20 kHz. Measured (see the report): vertical within
-/// 0.6 dB from 100 Hz to 1 kHz, lateral within ~3.2 dB there (the sharp lateral
-/// pinned-pinned peak near 465 Hz); above 1 kHz the narrow antiresonances and band-edge peaks
-/// of the periodic track (widths ~1-2 %) give up to ~4.5 dB with 40 terms (no better with 80)
-/// while the RMS error per decade stays below ~1.6 dB.
-/// 1 dB everywhere is not reached with this model form and order; the bounds below are the
-/// measured values with a margin, so a regression fails.
+/// Largest |arg(fit/target)| over [low, high] Hz, degrees.
+fn max_phase_deg(model: &PassiveModel, target: &Receptance, low: f64, high: f64) -> f64 {
+    target
+        .frequencies
+        .iter()
+        .zip(&target.values)
+        .filter(|(f, _)| **f >= low && **f <= high)
+        .map(|(f, h)| (model.receptance(*f) / h).arg().to_degrees().abs())
+        .fold(0.0, f64::max)
+}
+
+/// Issue 5: the case-study fit (50 Hz - 20 kHz, the FE receptance of UIC60 on discrete
+/// supports) is passive, within 1 dB of the FE receptance from 100 Hz to the band top in
+/// both directions, with its order reported (at most `max_order`, 60). The FE receptance is
+/// the reference: the fit is a reduction of it, and 1 dB is the issue's criterion. Every
+/// term must also keep the construction's guarantees: ζ_k at or above the damping floor,
+/// no natural frequency above `highest_pole_multiple` times the band top.
 #[test]
-fn case_study_fit_is_passive_and_close() {
+fn case_study_fit_is_passive_and_within_1_db() {
     let input = TrackInput::paper_case_study();
     let start = std::time::Instant::now();
     let model = TrackModel::build(&input, None, [50.0, 20_000.0], None).expect("builds");
     let seconds = start.elapsed().as_secs_f64();
-    assert!(seconds < 5.0, "track build took {seconds} s");
+    assert!(seconds < 10.0, "track build took {seconds} s");
     assert_passive(&model.vertical, "vertical");
     assert_passive(&model.lateral, "lateral");
-    for (name, r) in [
-        ("vertical", &model.report.vertical),
-        ("lateral", &model.report.lateral),
+    let top = 20_000.0 * input.fit.highest_pole_multiple;
+    for (name, fit, target, report) in [
+        (
+            "vertical",
+            &model.vertical,
+            &model.vertical_receptance,
+            &model.report.vertical,
+        ),
+        (
+            "lateral",
+            &model.lateral,
+            &model.lateral_receptance,
+            &model.report.lateral,
+        ),
     ] {
-        assert!((15..=40).contains(&r.order), "{name} order {}", r.order);
-        for d in &r.decades {
-            assert!(d.rms_error_db < 2.0, "{name} {d:?}");
+        assert_eq!(report.order, fit.terms.len(), "{name}: order reported");
+        assert!(
+            (15..=input.fit.max_order).contains(&report.order),
+            "{name} order {}",
+            report.order
+        );
+        for t in &fit.terms {
+            assert!(
+                t.damping_ratio >= input.fit.min_damping_ratio,
+                "{name} {t:?}"
+            );
+            assert!(t.natural_frequency <= top * (1.0 + 1e-9), "{name} {t:?}");
         }
+        let db = max_db(fit, target, 100.0, 20_000.0);
+        let phase = max_phase_deg(fit, target, 100.0, 20_000.0);
+        eprintln!(
+            "{name}: {} terms, max error 100 Hz-20 kHz {db:.2} dB, phase {phase:.1} deg \
+             ({seconds:.2} s)",
+            report.order
+        );
+        assert!(db < 1.0, "{name}: {db} dB");
+        assert!((report.max_error_db_above_100_hz - db).abs() < 1e-9);
     }
-    let v = max_db(&model.vertical, &model.vertical_receptance, 100.0, 1000.0);
-    let l = max_db(&model.lateral, &model.lateral_receptance, 100.0, 1000.0);
-    eprintln!("max error 100 Hz-1 kHz: vertical {v:.2} dB, lateral {l:.2} dB");
-    assert!(v < 1.0, "vertical {v} dB");
-    assert!(l < 4.5, "lateral {l} dB");
-    let v_all = max_db(&model.vertical, &model.vertical_receptance, 100.0, 20_000.0);
-    let l_all = max_db(&model.lateral, &model.lateral_receptance, 100.0, 20_000.0);
-    eprintln!("max error 100 Hz-20 kHz: vertical {v_all:.2} dB, lateral {l_all:.2} dB");
-    assert!(v_all < 6.0 && l_all < 6.0);
+}
+
+/// The case study with 2 relocation passes (of 20): the stack-spring tests check
+/// passivity and the refit, not accuracy, and the stiffened lateral fit runs every pass.
+fn few_passes() -> TrackInput {
+    let mut input = TrackInput::paper_case_study();
+    input.fit.relocation_passes = 2;
+    input
 }
 
 /// With a stiff grounded spring at the contact (a piezo stack, Eq 21, paper Table 7:
@@ -69,7 +107,7 @@ fn case_study_fit_is_passive_and_close() {
 /// 1/k (springs in parallel).
 #[test]
 fn stack_spring_fit_is_passive() {
-    let input = TrackInput::paper_case_study();
+    let input = few_passes();
     let k = 54e6;
     let model = TrackModel::build(&input, None, [50.0, 20_000.0], Some(k)).expect("builds");
     assert_passive(&model.lateral, "lateral with stack");
@@ -80,7 +118,7 @@ fn stack_spring_fit_is_passive() {
 /// Refitting with a spring (`with_lateral_spring`) gives the same model as building with it.
 #[test]
 fn refit_with_spring_equals_build_with_spring() {
-    let input = TrackInput::paper_case_study();
+    let input = few_passes();
     let k = 54e6;
     let bare = TrackModel::build(&input, None, [50.0, 20_000.0], None).expect("builds");
     let direct = TrackModel::build(&input, None, [50.0, 20_000.0], Some(k)).expect("builds");

@@ -280,6 +280,24 @@ impl TrackInput {
             if f.max_order == 0 {
                 v.fail("max_order", "at least 1 term", 0);
             }
+            if f.relocation_passes > 1000 {
+                v.fail("relocation_passes", "0 to 1000 passes", f.relocation_passes);
+            }
+            if !(1..=1000).contains(&f.relocation_iterations) {
+                v.fail(
+                    "relocation_iterations",
+                    "1 to 1000 iterations",
+                    f.relocation_iterations,
+                );
+            }
+            v.in_range("min_damping_ratio", f.min_damping_ratio, 1e-6, 0.5, "1");
+            v.in_range(
+                "target_max_error_db",
+                f.target_max_error_db,
+                0.01,
+                20.0,
+                "dB",
+            );
         });
     }
 }

@@ -162,9 +162,6 @@ pub(super) fn refine(
         );
         let current = terms_of(&x);
         let error = weighted_max_log_error(&current, data, c);
-        if std::env::var("DBG").is_ok() {
-            eprintln!("DBG pass order {} max {:.3} dB", x.len() / 3, error * 8.686);
-        }
         if x.len() / 3 >= max_order && error > (1.0 - STALL) * best_error {
             stalled += 1;
         } else {
@@ -228,7 +225,7 @@ pub(super) fn refine(
 /// Relative fall of the largest error below which a pass at full order counts as stalled.
 const STALL: f64 = 2e-3;
 /// Stalled passes in a row that end the relocation.
-const PATIENCE: usize = 3;
+const PATIENCE: usize = 5;
 
 /// Damping ratio of an inserted term (of the order of the rail's: loss factor 0.02).
 const INSERTED_DAMPING_RATIO: f64 = 0.01;
