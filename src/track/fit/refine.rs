@@ -383,3 +383,107 @@ impl Workspace {
         self.res.norm_squared()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn three_terms() -> Vec<ModalTerm> {
+        [
+            (300.0, 0.2, 40.0),
+            (1100.0, 0.01, 2.0),
+            (4000.0, 0.05, 30.0),
+        ]
+        .iter()
+        .map(|&(f, z, r)| ModalTerm {
+            natural_frequency: f,
+            damping_ratio: z,
+            residue: r,
+        })
+        .collect()
+    }
+
+    fn sampled(model: &PassiveModel) -> Receptance {
+        let frequencies = crate::track::receptance::log_grid(100.0, 10_000.0, 200);
+        let values = frequencies.iter().map(|&f| model.receptance(f)).collect();
+        Receptance {
+            frequencies,
+            values,
+        }
+    }
+
+    /// The analytic Jacobian of the log residuals equals central finite differences
+    /// (step 1e-6 in the log parameters: truncation ~1e-12, round-off ~1e-10).
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let truth = PassiveModel {
+            terms: three_terms(),
+        };
+        let data = sampled(&truth);
+        let omega: Vec<f64> = data.frequencies.iter().map(|f| TWO_PI * f).collect();
+        let s = vec![1.0; omega.len()];
+        let mut trial = three_terms();
+        trial[1].natural_frequency *= 1.03;
+        trial[2].damping_ratio *= 1.5;
+        let x = DVector::from_iterator(
+            9,
+            trial.iter().flat_map(|t| {
+                [
+                    t.residue.ln(),
+                    (TWO_PI * t.natural_frequency).ln(),
+                    t.damping_ratio.ln(),
+                ]
+            }),
+        );
+        let mut work = Workspace::new(omega.len(), 3);
+        work.evaluate(&x, &omega, &data.values, &s, true);
+        let jac = work.jac.clone();
+        let h = 1e-6;
+        for i in 0..9 {
+            let (mut up, mut down) = (x.clone(), x.clone());
+            up[i] += h;
+            down[i] -= h;
+            work.evaluate(&up, &omega, &data.values, &s, false);
+            let r_up = work.res.clone();
+            work.evaluate(&down, &omega, &data.values, &s, false);
+            let fd = (r_up - &work.res) / (2.0 * h);
+            let err = (fd - jac.column(i)).amax();
+            assert!(
+                err < 1e-6 * jac.column(i).amax().max(1.0),
+                "column {i}: {err}"
+            );
+        }
+    }
+
+    /// A passive model's own receptance, from poles moved by 5 % and damping ratios by 50 %,
+    /// is refitted to within 0.01 dB (the exact answer is in the feasible set).
+    #[test]
+    fn relocation_recovers_a_passive_model() {
+        let truth = PassiveModel {
+            terms: three_terms(),
+        };
+        let data = sampled(&truth);
+        let mut start = three_terms();
+        start[0].natural_frequency *= 0.95;
+        start[1].natural_frequency *= 1.05;
+        start[1].damping_ratio *= 1.5;
+        start[2].residue *= 0.7;
+        let c = vec![1.0; data.frequencies.len()];
+        let bounds = PoleBounds {
+            frequency_hz: [50.0, 12_000.0],
+            damping_ratio: [1e-3, 2.0],
+            peak_mobility: [1.0, 1.0],
+            band_top_hz: 10_000.0,
+        };
+        let effort = RefineEffort {
+            passes: 3,
+            iterations: 100,
+        };
+        let fitted = refine(&start, &data, &c, bounds, effort, 1e-4, 3);
+        let error_db = weighted_max_log_error(&fitted, &data, &c) * 20.0 / std::f64::consts::LN_10;
+        assert!(error_db < 0.01, "{error_db} dB");
+        assert!(fitted
+            .iter()
+            .all(|t| t.residue > 0.0 && t.damping_ratio >= 1e-3));
+    }
+}
