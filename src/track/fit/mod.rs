@@ -13,14 +13,14 @@
 //!
 //! The fit runs in two stages.
 //!
-//! 1. Fixed poles ([`nnls`]): log-spaced natural frequencies from below the band to just
+//! 1. Fixed poles (`nnls.rs`): log-spaced natural frequencies from below the band to just
 //!    above its top, each with a few damping ratios (light for the pinned-pinned and
 //!    periodic-support peaks, heavy for the pad-damped rail-on-pad resonance, overdamped for
 //!    the smooth stiffness of the modes above the band), plus poles at the peaks of −Im H;
 //!    the residues solve a non-negative weighted least-squares problem in relative error
 //!    (weights 1/|H|, more weight in the emphasis band) with clarabel. The terms that
 //!    contribute most are kept (two thirds of `max_order` when relocation follows).
-//! 2. Pole relocation ([`refine`]): Levenberg-Marquardt on all frequencies, damping ratios
+//! 2. Pole relocation (`refine.rs`): Levenberg-Marquardt on all frequencies, damping ratios
 //!    and residues at once, minimising the weighted complex log error `ln(H_fit/H)`
 //!    (magnitude in neper and phase in radians); between passes the points still above
 //!    `target_max_error_db` gain weight (Lawson 1961) and new lightly damped terms are
