@@ -11,21 +11,44 @@
 //! frequency: the model is passive and stable by construction, so it cannot pump energy into
 //! the wheel and invent squeal.
 //!
-//! The poles are fixed (log-spaced natural frequencies from below the band to above its top,
-//! each with a few damping ratios: light for the pinned-pinned peak, heavy for the pad-damped
-//! rail-on-pad resonance and the smooth high-frequency rail), and the residues solve a
-//! non-negative weighted least-squares problem in relative error (weights 1/|H|, more weight
-//! in the emphasis band) with clarabel. Non-negative least squares selects few poles; those
-//! that contribute are kept (at most `max_order`) and refitted.
+//! The fit runs in two stages.
+//!
+//! 1. Fixed poles (`nnls.rs`): log-spaced natural frequencies from below the band to just
+//!    above its top, each with a few damping ratios (light for the pinned-pinned and
+//!    periodic-support peaks, heavy for the pad-damped rail-on-pad resonance, overdamped for
+//!    the smooth stiffness of the modes above the band), plus poles at the peaks of −Im H;
+//!    the residues solve a non-negative weighted least-squares problem in relative error
+//!    (weights 1/|H|, more weight in the emphasis band) with clarabel. The terms that
+//!    contribute most are kept (two thirds of `max_order` when relocation follows).
+//! 2. Pole relocation (`refine.rs`): Levenberg-Marquardt on all frequencies, damping ratios
+//!    and residues at once, minimising the weighted complex log error `ln(H_fit/H)`
+//!    (magnitude in neper and phase in radians); between passes the points still above
+//!    `target_max_error_db` gain weight (Lawson 1961) and new lightly damped terms are
+//!    inserted at the deepest deficits, up to `max_order`. Relocation keeps the guarantee:
+//!    the parameters are `ln r_k`, `ln ω_k`, `ln ζ_k`, so r_k > 0 at every iterate, and ζ_k
+//!    is projected onto `[min_damping_ratio, 2]`, ω_k onto the candidate range (at most
+//!    `highest_pole_multiple` times the band top). Each term's peak mobility
+//!    `r_k / (2ζ_kω_k)` is also capped at twice the target's largest mobility (over the top
+//!    octave for terms above the band top): terms beyond the data would otherwise become
+//!    large unphysical resonances.
+//!
+//! For the case study (UIC60 on 0.6 m sleepers, 50 Hz-20 kHz) this gives at most 0.8 dB
+//! error from 100 Hz to 20 kHz in both directions with 58 terms each, where the fixed-pole
+//! fit alone stays 3-4 dB off at the narrow periodic-support peaks and antiresonances.
 
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
 use nalgebra::Complex;
 use serde::{Deserialize, Serialize};
 
 use super::receptance::Receptance;
+
+mod nnls;
+mod refine;
+mod report;
+
+use nnls::nnls_fit;
+use refine::{PoleBounds, RefineEffort};
+use report::report;
+pub use report::{DecadeError, DirectionFitReport};
 
 /// One modal oscillator at the contact.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -81,51 +104,108 @@ fn basis(t: &ModalTerm, w: f64) -> Complex<f64> {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FitSettings {
-    /// Candidate natural frequencies per decade, 1/decade. Default 8.
+    /// Candidate natural frequencies per decade of the fixed-pole start, 1/decade. Default 16.
     #[serde(default = "default_ppd")]
     pub poles_per_decade: f64,
     /// Damping ratios tried at each candidate frequency, dimensionless. Default
-    /// [0.01, 0.04, 0.15, 0.5] (rail loss ~0.01; pad-damped rail-on-pad resonance ~0.3-0.5).
+    /// [0.01, 0.003, 0.03, 0.1, 0.3, 1.0], in any order (sharp pinned-pinned and periodic-support peaks
+    /// below the rail's loss ~0.01; pad-damped rail-on-pad resonance ~0.3-0.5; overdamped
+    /// terms for the smooth stiffness of the modes above the band).
     #[serde(default = "default_zetas")]
     pub damping_ratios: Vec<f64>,
     /// Lowest candidate frequency as a fraction of the band's lower edge. Default 0.25.
     #[serde(default = "default_low")]
     pub lowest_pole_fraction: f64,
-    /// Highest candidate frequency as a multiple of the band top. Default 3.
+    /// Highest natural frequency of any term (candidate or relocated) as a multiple of the
+    /// band top, >= 1. Default 1.25: a few terms just above the band carry the residual
+    /// stiffness of the modes above it (with every pole at or below the top, the fit cannot
+    /// get within 2-4 dB near the top, even with 200 terms), while terms far above the band
+    /// are not constrained by the receptance and, with a falling friction law, gave spurious
+    /// fast-growing eigenvalues (27-60 kHz with a multiple of 3).
     #[serde(default = "default_high")]
     pub highest_pole_multiple: f64,
     /// Band of full weight [low, high], Hz (wheel modes and dither); the top is raised to the
-    /// fitted band's top. Default [300, 20000] Hz.
+    /// fitted band's top. Default [100, 20000] Hz (issue 5's accuracy band).
     #[serde(default = "default_emphasis")]
     pub emphasis_hz: [f64; 2],
     /// Relative weight outside the emphasis band. Default 0.3.
     #[serde(default = "default_outside")]
     pub outside_weight: f64,
-    /// Most modal terms kept per direction. Default 40.
+    /// Most modal terms kept per direction (the simulation cost is linear in it), count.
+    /// Default 60. With relocation the fixed-pole start keeps two thirds of it and the
+    /// relocation inserts the rest where the fit falls short.
     #[serde(default = "default_max_order")]
     pub max_order: usize,
+    /// Pole-relocation passes, count: each a Levenberg-Marquardt refinement of all
+    /// frequencies, damping ratios and residues, then a reweighting of the points above the
+    /// target and new terms at the deepest deficits ([`fit_passive`]). 0 keeps the fixed-pole
+    /// fit. Default 20 (the case study reaches the target in 5-20).
+    #[serde(default = "default_relocation_passes")]
+    pub relocation_passes: usize,
+    /// Levenberg-Marquardt iterations per relocation pass at most, count. Default 30.
+    #[serde(default = "default_relocation_iterations")]
+    pub relocation_iterations: usize,
+    /// Least damping ratio a relocated term may take, dimensionless, > 0 (keeps every term
+    /// stable). Default 1e-3.
+    #[serde(default = "default_min_zeta")]
+    pub min_damping_ratio: f64,
+    /// Magnitude error the relocation aims at, dB: points above it (times their emphasis
+    /// weight) gain weight between passes, and the passes stop once every point is below it.
+    /// Default 0.8 dB (a margin under the 1 dB of issue 5).
+    #[serde(default = "default_target_db")]
+    pub target_max_error_db: f64,
+}
+
+/// Largest peak mobility of one relocated term over the largest mobility |ωH| of the target.
+const PEAK_MOBILITY_FACTOR: f64 = 2.0;
+
+/// Largest |ωH| of `data` from `from_hz` up, s/kg (above the band top: over its top octave).
+fn peak_mobility(data: &Receptance, from_hz: f64) -> f64 {
+    data.frequencies
+        .iter()
+        .zip(&data.values)
+        .filter(|(f, _)| **f >= from_hz)
+        .map(|(f, h)| 2.0 * std::f64::consts::PI * f * h.norm())
+        .fold(0.0, f64::max)
+}
+
+/// Largest damping ratio a relocated term may take (overdamped terms are still passive; the
+/// cap only keeps the parameters bounded).
+const MAX_DAMPING_RATIO: f64 = 2.0;
+
+fn default_relocation_passes() -> usize {
+    20
+}
+fn default_relocation_iterations() -> usize {
+    30
+}
+fn default_target_db() -> f64 {
+    0.8
+}
+fn default_min_zeta() -> f64 {
+    1e-3
 }
 
 fn default_ppd() -> f64 {
-    8.0
+    16.0
 }
 fn default_zetas() -> Vec<f64> {
-    vec![0.01, 0.04, 0.15, 0.5]
+    vec![0.01, 0.003, 0.03, 0.1, 0.3, 1.0]
 }
 fn default_low() -> f64 {
     0.25
 }
 fn default_high() -> f64 {
-    3.0
+    1.25
 }
 fn default_emphasis() -> [f64; 2] {
-    [300.0, 20_000.0]
+    [100.0, 20_000.0]
 }
 fn default_outside() -> f64 {
     0.3
 }
 fn default_max_order() -> usize {
-    40
+    60
 }
 
 impl Default for FitSettings {
@@ -138,39 +218,12 @@ impl Default for FitSettings {
             emphasis_hz: default_emphasis(),
             outside_weight: default_outside(),
             max_order: default_max_order(),
+            relocation_passes: default_relocation_passes(),
+            relocation_iterations: default_relocation_iterations(),
+            min_damping_ratio: default_min_zeta(),
+            target_max_error_db: default_target_db(),
         }
     }
-}
-
-/// Fit error in one decade of frequency.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct DecadeError {
-    /// Lower edge, Hz.
-    pub low_hz: f64,
-    /// Upper edge, Hz.
-    pub high_hz: f64,
-    /// Largest |20 log10 |H_fit / H||, dB.
-    pub max_error_db: f64,
-    /// RMS of 20 log10 |H_fit / H|, dB.
-    pub rms_error_db: f64,
-    /// Largest relative complex error |H_fit − H| / |H|.
-    pub max_relative_error: f64,
-}
-
-/// How good one direction's fit is.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct DirectionFitReport {
-    /// Modal terms kept.
-    pub order: usize,
-    /// Candidate poles offered.
-    pub candidates: usize,
-    /// Error per decade over the fitted points.
-    pub decades: Vec<DecadeError>,
-    /// Largest magnitude error from 100 Hz (or the band's lower edge if higher) to the top,
-    /// dB.
-    pub max_error_db_above_100_hz: f64,
-    /// Lowest Re(iωH_fit) / |ωH_fit| on the fitted grid (>= 0: passive).
-    pub min_normalised_mobility_real: f64,
 }
 
 /// Errors of the fit.
@@ -209,9 +262,18 @@ pub fn fit_passive(
             .any(|z| z.is_nan() || *z <= 0.0)
         || settings.poles_per_decade.is_nan()
         || settings.poles_per_decade <= 0.0
+        || settings.min_damping_ratio.is_nan()
+        || settings.min_damping_ratio <= 0.0
+        || settings.min_damping_ratio >= MAX_DAMPING_RATIO
+        || settings.highest_pole_multiple.is_nan()
+        || settings.highest_pole_multiple < 1.0
+        || settings.target_max_error_db.is_nan()
+        || settings.target_max_error_db <= 0.0
     {
         return Err(FitError::Settings(
-            "damping ratios must be > 0 and poles_per_decade > 0".into(),
+            "damping ratios and min_damping_ratio must be > 0 (min below 2), poles_per_decade > 0, \
+             highest_pole_multiple >= 1 and target_max_error_db > 0"
+                .into(),
         ));
     }
     let low = band_hz[0] * settings.lowest_pole_fraction;
@@ -255,8 +317,14 @@ pub fn fit_passive(
             w / h.norm()
         })
         .collect();
+    // With relocation, the fixed-pole fit leaves room for the terms relocation inserts.
+    let fixed_order = if settings.relocation_passes > 0 {
+        (2 * settings.max_order).div_ceil(3).max(1)
+    } else {
+        settings.max_order
+    };
     let first = nnls_fit(&data, &weights, &candidates)?;
-    let mut kept = prune(&first, &data, settings.max_order);
+    let mut kept = prune(&first, &data, fixed_order);
     let mut terms = nnls_fit(&data, &weights, &kept)?;
     let mut best = weighted_error(&terms, &data, &weights);
     let mut offered = candidates.len();
@@ -297,11 +365,7 @@ pub fn fit_passive(
             }
         }
         offered += extended.len() - kept.len();
-        let trial_kept = prune(
-            &nnls_fit(&data, &weights, &extended)?,
-            &data,
-            settings.max_order,
-        );
+        let trial_kept = prune(&nnls_fit(&data, &weights, &extended)?, &data, fixed_order);
         let trial = nnls_fit(&data, &weights, &trial_kept)?;
         let error = weighted_error(&trial, &data, &weights);
         if error < best {
@@ -310,11 +374,67 @@ pub fn fit_passive(
             terms = trial;
         }
     }
+    let emphasis: Vec<f64> = data
+        .frequencies
+        .iter()
+        .map(|&f| {
+            if f >= settings.emphasis_hz[0] && f <= top {
+                1.0
+            } else {
+                settings.outside_weight
+            }
+        })
+        .collect();
     let terms: Vec<ModalTerm> = terms.into_iter().filter(|t| t.residue > 0.0).collect();
+    let terms = if settings.relocation_passes > 0 && !terms.is_empty() {
+        let bounds = PoleBounds {
+            frequency_hz: [low, high],
+            damping_ratio: [settings.min_damping_ratio, MAX_DAMPING_RATIO],
+            peak_mobility: [
+                PEAK_MOBILITY_FACTOR * peak_mobility(&data, 0.0),
+                PEAK_MOBILITY_FACTOR * peak_mobility(&data, 0.5 * band_hz[1]),
+            ],
+            band_top_hz: band_hz[1],
+        };
+        let effort = RefineEffort {
+            passes: settings.relocation_passes,
+            iterations: settings.relocation_iterations,
+        };
+        refine::refine(
+            &terms,
+            &data,
+            &emphasis,
+            bounds,
+            effort,
+            settings.target_max_error_db / (20.0 / std::f64::consts::LN_10),
+            settings.max_order,
+        )
+    } else {
+        terms
+    };
+    // Relocation can drive a residue to nothing (r = e^{ln r} -> 0): drop such terms.
+    let terms = negligible_dropped(terms, &data);
     let model = PassiveModel { terms };
     let report = report(&model, &data, offered);
     Ok((model, report))
 }
+
+/// `terms` without those whose largest contribution relative to |H| stays below
+/// [`NEGLIGIBLE`] at every point (a change of at most ~1e-5 dB each).
+fn negligible_dropped(terms: Vec<ModalTerm>, data: &Receptance) -> Vec<ModalTerm> {
+    terms
+        .into_iter()
+        .filter(|t| {
+            data.frequencies.iter().zip(&data.values).any(|(&f, h)| {
+                (t.residue * basis(t, 2.0 * std::f64::consts::PI * f)).norm()
+                    > NEGLIGIBLE * h.norm()
+            })
+        })
+        .collect()
+}
+
+/// Relative contribution below which a term is dropped.
+const NEGLIGIBLE: f64 = 1e-6;
 
 /// Refinement passes of the pole set.
 const REFINEMENT_PASSES: usize = 4;
@@ -380,130 +500,4 @@ fn spectral_peaks(data: &Receptance) -> Vec<(f64, f64)> {
         }
     }
     peaks
-}
-
-/// Non-negative weighted least squares for the residues of `terms` (clarabel QP).
-fn nnls_fit(
-    data: &Receptance,
-    weights: &[f64],
-    terms: &[ModalTerm],
-) -> Result<Vec<ModalTerm>, FitError> {
-    let n = terms.len();
-    let rows = 2 * data.frequencies.len();
-    // Columns of the real-stacked weighted basis, scaled to unit norm.
-    let mut a = vec![vec![0.0; rows]; n];
-    let mut b = vec![0.0; rows];
-    for (j, (&f, h)) in data.frequencies.iter().zip(&data.values).enumerate() {
-        let w = 2.0 * std::f64::consts::PI * f;
-        b[2 * j] = weights[j] * h.re;
-        b[2 * j + 1] = weights[j] * h.im;
-        for (k, t) in terms.iter().enumerate() {
-            let z = basis(t, w) * weights[j];
-            a[k][2 * j] = z.re;
-            a[k][2 * j + 1] = z.im;
-        }
-    }
-    let scale: Vec<f64> = a
-        .iter()
-        .map(|col| col.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-300))
-        .collect();
-    for (col, s) in a.iter_mut().zip(&scale) {
-        col.iter_mut().for_each(|x| *x /= s);
-    }
-    // P = A'A (upper triangle, column by column), q = -A'b.
-    let mut colptr = Vec::with_capacity(n + 1);
-    let mut rowval = Vec::new();
-    let mut nzval = Vec::new();
-    colptr.push(0);
-    for j in 0..n {
-        for i in 0..=j {
-            let mut v: f64 = a[i].iter().zip(&a[j]).map(|(x, y)| x * y).sum();
-            if i == j {
-                v += 1e-10;
-            }
-            rowval.push(i);
-            nzval.push(v);
-        }
-        colptr.push(rowval.len());
-    }
-    let p = CscMatrix::new(n, n, colptr, rowval, nzval);
-    let q: Vec<f64> = a
-        .iter()
-        .map(|col| -col.iter().zip(&b).map(|(x, y)| x * y).sum::<f64>())
-        .collect();
-    // x >= 0 as -x + s = 0, s in the non-negative cone.
-    let con = CscMatrix::new(n, n, (0..=n).collect(), (0..n).collect(), vec![-1.0; n]);
-    let rhs = vec![0.0; n];
-    let cones = [SupportedConeT::NonnegativeConeT(n)];
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .build()
-        .map_err(|e| FitError::Solver(format!("{e:?}")))?;
-    let mut solver = DefaultSolver::new(&p, &q, &con, &rhs, &cones, settings)
-        .map_err(|e| FitError::Solver(format!("{e:?}")))?;
-    solver.solve();
-    match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => {}
-        other => return Err(FitError::Solver(format!("{other:?}"))),
-    }
-    Ok(terms
-        .iter()
-        .zip(&solver.solution.x)
-        .zip(&scale)
-        .map(|((t, &x), s)| ModalTerm {
-            residue: (x / s).max(0.0),
-            ..*t
-        })
-        .collect())
-}
-
-fn report(model: &PassiveModel, data: &Receptance, candidates: usize) -> DirectionFitReport {
-    let lo = data.frequencies[0];
-    let hi = data.frequencies[data.frequencies.len() - 1];
-    let mut decades = Vec::new();
-    let mut edge = 10f64.powf(lo.log10().floor());
-    while edge < hi {
-        let next = edge * 10.0;
-        let mut max_db: f64 = 0.0;
-        let mut sum = 0.0;
-        let mut count = 0;
-        let mut max_rel: f64 = 0.0;
-        for (&f, h) in data.frequencies.iter().zip(&data.values) {
-            if f >= edge && f < next {
-                let g = model.receptance(f);
-                let db = 20.0 * (g.norm() / h.norm()).log10();
-                max_db = max_db.max(db.abs());
-                sum += db * db;
-                count += 1;
-                max_rel = max_rel.max((g - h).norm() / h.norm());
-            }
-        }
-        if count > 0 {
-            decades.push(DecadeError {
-                low_hz: edge.max(lo),
-                high_hz: next.min(hi),
-                max_error_db: max_db,
-                rms_error_db: (sum / count as f64).sqrt(),
-                max_relative_error: max_rel,
-            });
-        }
-        edge = next;
-    }
-    let mut max_above = 0.0f64;
-    let mut min_mob = f64::INFINITY;
-    for (&f, h) in data.frequencies.iter().zip(&data.values) {
-        let g = model.receptance(f);
-        if f >= 100.0 {
-            max_above = max_above.max((20.0 * (g.norm() / h.norm()).log10()).abs());
-        }
-        let mobility = Complex::new(0.0, 2.0 * std::f64::consts::PI * f) * g;
-        min_mob = min_mob.min(mobility.re / mobility.norm());
-    }
-    DirectionFitReport {
-        order: model.terms.len(),
-        candidates,
-        decades,
-        max_error_db_above_100_hz: max_above,
-        min_normalised_mobility_real: min_mob,
-    }
 }
