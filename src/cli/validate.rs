@@ -199,7 +199,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             paper: "365 Hz, mode (2,0)".into(),
             tool: format!("{} (analysis band {:?} Hz); loudest below 4 kHz (the paper's microphones): {}", mode_text(&base.1), model.metrics.band_hz, base.2.map_or("-".into(), |(l, f)| format!("{l:.1} dB at {f:.0} Hz"))),
             verdict: "differ".into(),
-            reason: "in the time domain the limit cycle is a broadband stick-slip, not the (2,0) tone: with the instantaneous falling law and a modal (truncated) wheel and track, the linearised system also has a real unstable eigenvalue (a divergence) and fast-growing high modes; (2,0) is present but not dominant. The 7.5 m receiver is nearly on the wheel axis, where n >= 1 modes radiate little (Rayleigh integral, symmetry)".into(),
+            reason: track_share_reason(&model, &stability, two_zero),
         },
         ValidationRow {
             item: "Peak SPL without control (Fig 14)".into(),
@@ -310,4 +310,53 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     out.commit().map_err(fail)?;
     println!("{}", markdown(&data));
     Ok(())
+}
+
+/// Why the case study does not squeal in (2,0), from the model's own figures: the friction's
+/// negative damping c_f = N mu'/V against the rail's lateral mobility Y_r. A wheel mode sees
+/// c_f / (1 + c_f Y_r) (linearised Eqs 8-9, tests/sim_reference.rs); where |c_f| Re Y_r is
+/// near or above one the rail takes part in the instability and can turn the wheel mode's
+/// negative damping positive.
+fn track_share_reason(
+    model: &dither_opt::model::Model,
+    stability: &dither_opt::sim::stability::StabilityReport,
+    two_zero: Option<f64>,
+) -> String {
+    let op = &model.loaded.problem.operating;
+    let c_f = op.normal_force * stability.friction_slope / op.speed();
+    let top: Vec<_> = stability.unstable().take(10).collect();
+    let track_owned = top.iter().filter(|e| e.wheel_share < 0.5).count();
+    let mut text = format!(
+        "the friction's negative damping is c_f = N mu'/V = {:.1} kN s/m; {track_owned} of the \
+         {} fastest-growing eigenvalues are mostly in the track (wheel share below one half), \
+         and the time-domain limit cycle is a broadband stick-slip",
+        c_f / 1e3,
+        top.len()
+    );
+    if let Some(f) = two_zero {
+        let omega = std::f64::consts::TAU * f;
+        let mobility = nalgebra::Complex::new(0.0, omega) * model.track.lateral.receptance(f);
+        let factor = nalgebra::Complex::new(1.0, 0.0) / (mobility * c_f + 1.0);
+        text.push_str(&format!(
+            ". At the (2,0) frequency ({f:.0} Hz) the rail's lateral mobility gives |c_f| Re Y_r \
+             = {:.2}, and the (2,0) mode sees c_f x ({:.2} {:+.2} i): {}",
+            c_f.abs() * mobility.re,
+            factor.re,
+            factor.im,
+            if factor.re < 0.0 {
+                "the rail turns its negative damping positive, so (2,0) does not squeal"
+            } else {
+                "the rail changes but does not cancel its negative damping"
+            }
+        ));
+    }
+    text.push_str(
+        ". With the rail's lateral receptance scaled by 0.3, or mu_stat = 0.1 (a friction slope \
+         3.4 times shallower), (2,0) becomes the fastest-growing wheel-dominated eigenvalue \
+         (`dither-opt stability`; note of issue 6): the paper's (2,0) is consistent with a \
+         laterally stiffer track or a shallower slope than these inputs give. The 7.5 m receiver \
+         is nearly on the wheel axis, where n >= 1 modes radiate little (Rayleigh integral, \
+         symmetry)",
+    );
+    text
 }
