@@ -172,13 +172,15 @@ fn change(value: f64, baseline: Option<f64>) -> String {
 }
 
 /// A robust design's conditions: the combined figures are the table above.
-fn robust_blocks(r: &crate::model::RobustFigures, out: &mut Vec<Block>) {
-    out.push(p(format!(
-        "Robust design: peak and total SPL above are the {} over {} operating conditions; \
+fn robust_blocks(r: &crate::model::RobustFigures, explain: bool, out: &mut Vec<Block>) {
+    if explain {
+        out.push(p(format!(
+            "Robust design: peak and total SPL above are the {} over {} operating conditions; \
          the limits must hold at every one.",
-        r.statistic,
-        r.conditions.len()
-    )));
+            r.statistic,
+            r.conditions.len()
+        )));
+    }
     let db = |x: Option<f64>| x.map(fmt_db).unwrap_or_else(|| "-".to_string());
     out.push(Block::Table {
         headers: [
@@ -239,7 +241,7 @@ fn design_blocks(data: &ReportData, d: &DesignSummary, out: &mut Vec<Block>) {
         rows,
     });
     if let Some(r) = &d.robust {
-        robust_blocks(r, out);
+        robust_blocks(r, true, out);
     }
     if d.margins.is_empty() {
         out.push(p("No limits apply to this design."));
@@ -317,8 +319,12 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
                 ],
             });
             if let Some(r) = &data.robust_baseline {
-                b.push(p("At every operating condition of the robust design:"));
-                robust_blocks(r, &mut b);
+                b.push(p(format!(
+                    "No control at every operating condition of the robust design ({} of \
+                     these is what the designs below are compared with):",
+                    r.statistic
+                )));
+                robust_blocks(r, false, &mut b);
             }
             b.push(h(3, "Unstable eigenvalues"));
             if s.unstable_eigenvalues.is_empty() {
