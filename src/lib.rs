@@ -6,12 +6,12 @@
 //! The data flow is the module order:
 //!
 //! ```text
-//! problem  ──► model ──► sim ──► metrics ──► optimise / pareto ──► report
-//! (file,       (wheel,    (time     (spectra,   (argmin search,       (plots, HTML,
-//!  checks)      track,     domain,   SPL,        clarabel QPs,         JSON/CSV, WAV)
-//!               contact,   stability) limits)    Pareto front)
-//!               actuator,
-//!               radiation)
+//! problem  ──► model ──► sim ──► metrics ──► optimise / pareto ──► sensitivity ──► report
+//! (file,       (wheel,    (time     (spectra,   (argmin search,       (one at a time    (plots, HTML,
+//!  checks)      track,     domain,   SPL,        clarabel QPs,         around the        JSON/CSV, WAV)
+//!               contact,   stability) limits)    Pareto front;        recommended
+//!               actuator,                        robust: several      designs)
+//!               radiation)                       conditions)
 //! ```
 //!
 //! Physical components (`wheel`, `track`, `contact`, `actuator`, `radiation`) each turn their
