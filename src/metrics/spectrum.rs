@@ -97,7 +97,7 @@ impl Window {
 
 /// A one-sided narrow-band spectrum.
 ///
-/// Scaling: with window w[n] of length N and X_k = Σ w[n] p[n] e^{−2πikn/N}, bin k holds
+/// Scaling: with window `w[n]` of length N and `X_k = Σ w[n] p[n] e^{−2πikn/N}`, bin k holds
 /// P_k = 2|X_k|²/(Σw)² Pa² (no factor 2 at DC and Nyquist): a tone of RMS p_rms on a bin
 /// reads P_k = p_rms² (coherent-gain correction). A band's mean square is Σ P_k / ENBW over
 /// its bins, ENBW = N Σw²/(Σw)² bins (noise-equivalent bandwidth), which equals the
