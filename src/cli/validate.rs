@@ -351,12 +351,12 @@ fn track_share_reason(
         ));
     }
     text.push_str(
-        ". With the rail's lateral receptance scaled by 0.3, or mu_stat = 0.1 (a friction slope \
-         3.4 times shallower), (2,0) becomes the fastest-growing wheel-dominated eigenvalue \
-         (`dither-opt stability`; note of issue 6): the paper's (2,0) is consistent with a \
-         laterally stiffer track or a shallower slope than these inputs give. The 7.5 m receiver \
-         is nearly on the wheel axis, where n >= 1 modes radiate little (Rayleigh integral, \
-         symmetry)",
+        ". With mu_stat = 0.1 (a friction slope 3.4 times shallower), (2,0) becomes the \
+         fastest-growing wheel-dominated eigenvalue, and with the rail's lateral receptance \
+         scaled by 0.3 it is within 2 % of the fastest (`dither-opt stability`; note of issue \
+         6): the paper's (2,0) is consistent with a laterally stiffer track or a shallower \
+         slope than these inputs give. The 7.5 m receiver is nearly on the wheel axis, where \
+         n >= 1 modes radiate little (Rayleigh integral, symmetry)",
     );
     text
 }
