@@ -17,11 +17,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion};
-use dither_opt::actuator::limits::{self, LimitInputs};
-use dither_opt::actuator::Actuator;
 use dither_opt::contact::FrictionLaw;
 use dither_opt::metrics::SpectrumAnalyzer;
-use dither_opt::model::{DesignPoint, Model};
+use dither_opt::model::{steady_figures, DesignPoint, Model};
 use dither_opt::problem::LoadedProblem;
 use dither_opt::sim::{simulate, CoupledSystem, SimOutput, SimSettings};
 
@@ -89,57 +87,17 @@ fn designs(model: &Model) -> Vec<(&'static str, DesignPoint)> {
     out
 }
 
-/// The lock-in of `Model::run` (private there): amplitude at `frequency` of a signal, by a
-/// single-bin DFT, the same arithmetic.
-fn lock_in(signal: &[f64], sample_rate: f64, frequency: f64) -> f64 {
-    if signal.is_empty() || frequency <= 0.0 {
-        return 0.0;
-    }
-    let w = std::f64::consts::TAU * frequency / sample_rate;
-    let (re, im) = signal
-        .iter()
-        .enumerate()
-        .fold((0.0, 0.0), |(re, im), (k, x)| {
-            let phase = w * k as f64;
-            (re + x * phase.cos(), im + x * phase.sin())
-        });
-    2.0 * (re * re + im * im).sqrt() / signal.len() as f64
-}
-
-/// The steady figures' lock-in and the actuator limits of `Model::run`, as it calls them.
+/// The steady figures (lock-in at f0) and the actuator limits of `Model::run`, through the
+/// same functions it calls.
 fn steady_and_limits(model: &Model, design: &DesignPoint, out: &SimOutput) -> f64 {
-    let w = &out.window;
-    let slip: Vec<f64> = w
-        .rail_lateral_velocity
-        .iter()
-        .zip(&w.wheel_lateral_velocity)
-        .map(|(r, v)| r - v)
-        .collect();
-    let dither = lock_in(&slip, out.sample_rate, design.frequency);
-    let Some(a) = design.actuator.and_then(|i| model.actuators.get(i)) else {
-        return dither;
-    };
-    let drive = a.actuator.drive(design.amplitude, design.frequency);
-    let voltage: Vec<f64> = w.time.iter().map(|&t| drive.voltage(t)).collect();
-    let (rail, static_offset) = match &a.actuator {
-        Actuator::RailStack(stack) => (
-            w.rail_lateral_displacement.as_slice(),
-            stack.static_rail_displacement(1.0 / a.track.lateral.static_compliance()),
-        ),
-        Actuator::WheelPatches(_) => (&[][..], 0.0),
-    };
-    let report = limits::evaluate(
-        &a.actuator,
-        &drive,
-        &LimitInputs {
-            voltage: &voltage,
-            rail_displacement: rail,
-            static_rail_displacement: static_offset,
-            dither_velocity_amplitude: dither,
-            sliding_velocity: model.loaded.problem.operating.slip_velocity(),
-        },
-    );
-    dither + report.reactive_power
+    let steady = steady_figures(design, out);
+    let effort = design
+        .actuator
+        .and_then(|i| model.actuators.get(i))
+        .map_or(0.0, |a| {
+            model.limit_report(a, design, out, &steady).reactive_power
+        });
+    steady.dither_velocity_amplitude + effort
 }
 
 /// Profile of one evaluation of `design`, printed as a table row set.

@@ -370,11 +370,7 @@ pub fn run(args: &Args, quiet: bool, verbose: u8) -> Result<(), CliError> {
                     .design
                     .actuator
                     .and_then(|i| model.actuators.get(i))
-                    .map_or(0.0, |a| match &a.actuator {
-                        dither_opt::actuator::Actuator::RailStack(stack) => stack
-                            .static_rail_displacement(1.0 / a.track.lateral.static_compliance()),
-                        dither_opt::actuator::Actuator::WheelPatches(_) => 0.0,
-                    });
+                    .map_or(0.0, |a| a.static_rail_offset());
                 let w = &sim.output.window;
                 let step = w.len().div_ceil(4000).max(1);
                 data.elongation.push(ElongationHistory {

@@ -138,6 +138,25 @@ fn lock_in(signal: &[f64], sample_rate: f64, frequency: f64) -> f64 {
     2.0 * (re * re + im * im).sqrt() / signal.len() as f64
 }
 
+/// Figures of the steady part (the analysis window) of a run of `design`.
+pub fn steady_figures(design: &DesignPoint, out: &SimOutput) -> SteadyFigures {
+    let w = &out.window;
+    let slip: Vec<f64> = w
+        .rail_lateral_velocity
+        .iter()
+        .zip(&w.wheel_lateral_velocity)
+        .map(|(r, v)| r - v)
+        .collect();
+    let v = range(&w.wheel_lateral_velocity);
+    SteadyFigures {
+        wheel_velocity_amplitude: 0.5 * (v[1] - v[0]),
+        creepage_range: range(&w.creepage),
+        lateral_force_range: range(&w.lateral_force),
+        normal_force_range: range(&w.normal_force),
+        dither_velocity_amplitude: lock_in(&slip, out.sample_rate, design.frequency),
+    }
+}
+
 impl Model {
     /// The coupled system of the baseline (no actuator fitted).
     pub fn baseline_system(&self) -> CoupledSystem {
@@ -197,20 +216,7 @@ impl Model {
             None => (&self.wheel, &self.radiator),
         };
         let w = &out.window;
-        let slip: Vec<f64> = w
-            .rail_lateral_velocity
-            .iter()
-            .zip(&w.wheel_lateral_velocity)
-            .map(|(r, v)| r - v)
-            .collect();
-        let v = range(&w.wheel_lateral_velocity);
-        let steady = SteadyFigures {
-            wheel_velocity_amplitude: 0.5 * (v[1] - v[0]),
-            creepage_range: range(&w.creepage),
-            lateral_force_range: range(&w.lateral_force),
-            normal_force_range: range(&w.normal_force),
-            dither_velocity_amplitude: lock_in(&slip, out.sample_rate, design.frequency),
-        };
+        let steady = steady_figures(design, &out);
         let mut pressure = Vec::new();
         let mut metrics = None;
         if out.state.is_physical() && !w.is_empty() {
@@ -239,28 +245,7 @@ impl Model {
                 })
                 .map(|mode| (mode.nodal_diameters, mode.nodal_circles))
         });
-        let limits = model.map(|a| {
-            let drive = a.actuator.drive(design.amplitude, design.frequency);
-            let voltage: Vec<f64> = w.time.iter().map(|&t| drive.voltage(t)).collect();
-            let (rail, static_offset) = match &a.actuator {
-                Actuator::RailStack(stack) => (
-                    w.rail_lateral_displacement.as_slice(),
-                    stack.static_rail_displacement(1.0 / a.track.lateral.static_compliance()),
-                ),
-                Actuator::WheelPatches(_) => (&[][..], 0.0),
-            };
-            limits::evaluate(
-                &a.actuator,
-                &drive,
-                &LimitInputs {
-                    voltage: &voltage,
-                    rail_displacement: rail,
-                    static_rail_displacement: static_offset,
-                    dither_velocity_amplitude: steady.dither_velocity_amplitude,
-                    sliding_velocity: self.loaded.problem.operating.slip_velocity(),
-                },
-            )
-        });
+        let limits = model.map(|a| self.limit_report(a, design, &out, &steady));
         let outcome = DesignOutcome {
             design: *design,
             actuator: model.map_or("none".to_string(), |a| a.actuator.name().to_string()),
@@ -273,6 +258,36 @@ impl Model {
             robust: None,
         };
         (out, pressure, outcome)
+    }
+
+    /// The actuator limits of a run of `design` with catalogue entry `actuator`: voltage,
+    /// field, stack elongation (dynamic rail displacement plus the bias's static offset),
+    /// effort and the dither slip velocity against the sliding velocity.
+    pub fn limit_report(
+        &self,
+        actuator: &super::ActuatorModel,
+        design: &DesignPoint,
+        out: &SimOutput,
+        steady: &SteadyFigures,
+    ) -> LimitReport {
+        let w = &out.window;
+        let drive = actuator.actuator.drive(design.amplitude, design.frequency);
+        let voltage: Vec<f64> = w.time.iter().map(|&t| drive.voltage(t)).collect();
+        let rail = match &actuator.actuator {
+            Actuator::RailStack(_) => w.rail_lateral_displacement.as_slice(),
+            Actuator::WheelPatches(_) => &[][..],
+        };
+        limits::evaluate(
+            &actuator.actuator,
+            &drive,
+            &LimitInputs {
+                voltage: &voltage,
+                rail_displacement: rail,
+                static_rail_displacement: actuator.static_rail_offset(),
+                dither_velocity_amplitude: steady.dither_velocity_amplitude,
+                sliding_velocity: self.loaded.problem.operating.slip_velocity(),
+            },
+        )
     }
 
     /// Evaluates a design (the run's records are dropped).

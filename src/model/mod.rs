@@ -17,7 +17,9 @@ mod vary;
 
 pub use coupling::{track_oscillators, wheel_oscillators};
 pub use design_problem::{DesignProblem, CONSTRAINTS};
-pub use evaluate::{ConditionFigures, DesignOutcome, DesignPoint, RobustFigures, SteadyFigures};
+pub use evaluate::{
+    steady_figures, ConditionFigures, DesignOutcome, DesignPoint, RobustFigures, SteadyFigures,
+};
 pub use vary::Variation;
 
 use crate::actuator::{Actuator, ActuatorError};
@@ -68,6 +70,20 @@ pub struct ActuatorModel {
     pub wheel_input_per_volt: Vec<f64>,
     /// Lateral force on the rail per volt of AC drive (stacks: K_A n_p d33, Eq 21), N/V.
     pub rail_force_per_volt: f64,
+}
+
+impl ActuatorModel {
+    /// Static lateral rail displacement under the drive's bias, m: the stack's bias pushes
+    /// the rail against the track's static stiffness (Eq 21); zero for wheel patches. The
+    /// elongation limit is checked on the dynamic displacement plus this offset.
+    pub fn static_rail_offset(&self) -> f64 {
+        match &self.actuator {
+            Actuator::RailStack(stack) => {
+                stack.static_rail_displacement(1.0 / self.track.lateral.static_compliance())
+            }
+            Actuator::WheelPatches(_) => 0.0,
+        }
+    }
 }
 
 /// The assembled model of a problem.
