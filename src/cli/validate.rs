@@ -183,7 +183,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 unstable.len()
             ),
             verdict: if unstable.is_empty() { "differ".into() } else { "agree".into() },
-            reason: "the paper's falling law (Eq 11) has slope d mu/d gamma = -5.69 at gamma = 11.1e-3: a negative contact damping N mu'/V = -30.9 kN s/m, which destabilises nearly every lightly damped wheel mode".into(),
+            reason: format!(
+                "the paper's falling law (Eq 11) has slope d mu/d gamma = {:.2} at gamma = {:.1}e-3: a negative contact damping N mu'/V = {:.1} kN s/m, which destabilises nearly every lightly damped wheel mode",
+                stability.friction_slope,
+                model.loaded.problem.operating.lateral_creepage * 1e3,
+                stability.contact_damping / 1e3
+            ),
         },
         ValidationRow {
             item: "Wheel mode (2,0) natural frequency (Table 4, Sec 6)".into(),
@@ -322,8 +327,7 @@ fn track_share_reason(
     stability: &dither_opt::sim::stability::StabilityReport,
     two_zero: Option<f64>,
 ) -> String {
-    let op = &model.loaded.problem.operating;
-    let c_f = op.normal_force * stability.friction_slope / op.speed();
+    let c_f = stability.contact_damping;
     let top: Vec<_> = stability.unstable().take(10).collect();
     let track_owned = top.iter().filter(|e| e.wheel_share < 0.5).count();
     let mut text = format!(

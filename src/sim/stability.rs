@@ -54,6 +54,10 @@ pub struct StabilityReport {
     pub friction_slope: f64,
     /// Friction coefficient at the operating point.
     pub friction_coefficient: f64,
+    /// The friction's contact damping c_f = N mu'(gamma_2) / V, N s/m (negative on a
+    /// falling law): the linearised lateral force is c_f (v2_rail - v2_wheel).
+    #[serde(default)]
+    pub contact_damping: f64,
     /// All eigenvalues with a non-negative imaginary part, sorted by decreasing growth rate.
     pub eigenvalues: Vec<Eigenvalue>,
 }
@@ -76,7 +80,7 @@ pub fn system_matrix<F: FrictionLaw>(system: &CoupledSystem, friction: &F) -> DM
     let c = system.contact;
     let k = c.normal.static_stiffness(c.normal_force);
     let mu = friction.coefficient(c.creepage);
-    let damping = c.normal_force * friction.slope(c.creepage) / c.speed;
+    let damping = contact_damping(system, friction);
     let all: Vec<(f64, f64, f64, f64, f64)> = system
         .wheel
         .iter()
@@ -146,6 +150,13 @@ pub fn analyse<F: FrictionLaw>(system: &CoupledSystem, friction: &F) -> Stabilit
     StabilityReport {
         friction_slope: friction.slope(system.contact.creepage),
         friction_coefficient: friction.coefficient(system.contact.creepage),
+        contact_damping: contact_damping(system, friction),
         eigenvalues,
     }
+}
+
+/// c_f = N mu'(gamma_2) / V at the operating point, N s/m (linearised Eqs 8-9).
+fn contact_damping<F: FrictionLaw>(system: &CoupledSystem, friction: &F) -> f64 {
+    let c = system.contact;
+    c.normal_force * friction.slope(c.creepage) / c.speed
 }
