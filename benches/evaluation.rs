@@ -13,7 +13,6 @@
 //! the run produced. Criterion then times `Model::evaluate` for the three designs.
 
 use std::hint::black_box;
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion};
@@ -23,37 +22,17 @@ use dither_opt::model::{steady_figures, DesignPoint, Model};
 use dither_opt::problem::LoadedProblem;
 use dither_opt::sim::{simulate, CoupledSystem, SimOutput, SimSettings};
 
+#[path = "common/counting.rs"]
+mod counting;
 #[path = "common/cpu.rs"]
 mod cpu;
+
+use counting::Counting;
 
 /// Least number of calls of each stage in the profile.
 const REPS: usize = 2;
 /// Least on-core time spent on each measurement (the on-core clock is good to a few ms).
 const MIN_TIME: Duration = Duration::from_millis(300);
-
-/// A friction law that counts its evaluations (one per Newton iteration of the contact
-/// solve, plus one for the static force).
-struct Counting<'a, F> {
-    inner: &'a F,
-    calls: AtomicU64,
-}
-
-impl<F: FrictionLaw> FrictionLaw for Counting<'_, F> {
-    fn coefficient(&self, creepage: f64) -> f64 {
-        self.calls.fetch_add(1, Ordering::Relaxed);
-        self.inner.coefficient(creepage)
-    }
-
-    fn slope(&self, creepage: f64) -> f64 {
-        self.calls.fetch_add(1, Ordering::Relaxed);
-        self.inner.slope(creepage)
-    }
-
-    fn coefficient_and_slope(&self, creepage: f64) -> (f64, f64) {
-        self.calls.fetch_add(1, Ordering::Relaxed);
-        self.inner.coefficient_and_slope(creepage)
-    }
-}
 
 /// On-core time per call of `f` (at least `reps` calls and `MIN_TIME` on-core), and the
 /// last result.
@@ -111,12 +90,9 @@ fn profile(model: &Model, label: &str, design: &DesignPoint) {
         ..model.settings.clone()
     };
     let (t_sim_quiet, out_quiet) = best_of(REPS, || simulate(&system, friction, &quiet));
-    let counting = Counting {
-        inner: friction,
-        calls: AtomicU64::new(0),
-    };
+    let counting = Counting::new(*friction);
     let counted = simulate(&system, &counting, &quiet);
-    let calls = counting.calls.load(Ordering::Relaxed);
+    let calls = counting.calls();
     // One friction evaluation, on the creepages of the run's window (what the solve sees).
     let creepages = &out.window.creepage;
     let rounds = (2_000_000 / creepages.len().max(1)).max(1);

@@ -11,16 +11,18 @@
 
 use std::path::PathBuf;
 use std::process::Command;
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput};
-use dither_opt::contact::FrictionLaw;
 use dither_opt::sim::reference::sol_like_system;
 use dither_opt::sim::{simulate, SimSettings};
 
+#[path = "common/counting.rs"]
+mod counting;
 #[path = "common/cpu.rs"]
 mod cpu;
+
+use counting::Counting;
 
 const SAMPLE_RATE: f64 = 200e3;
 const TRACK_MODES: usize = 24;
@@ -100,30 +102,6 @@ fn run_sol(bin: &PathBuf, wheel_modes: usize, track_modes: usize) -> Option<f64>
     field.trim_start_matches("steps/s=").parse().ok()
 }
 
-/// A friction law that counts its evaluations (one per Newton iteration of the contact
-/// solve).
-struct Counting<F> {
-    inner: F,
-    calls: AtomicU64,
-}
-
-impl<F: FrictionLaw> FrictionLaw for Counting<F> {
-    fn coefficient(&self, creepage: f64) -> f64 {
-        self.calls.fetch_add(1, Ordering::Relaxed);
-        self.inner.coefficient(creepage)
-    }
-
-    fn slope(&self, creepage: f64) -> f64 {
-        self.calls.fetch_add(1, Ordering::Relaxed);
-        self.inner.slope(creepage)
-    }
-
-    fn coefficient_and_slope(&self, creepage: f64) -> (f64, f64) {
-        self.calls.fetch_add(1, Ordering::Relaxed);
-        self.inner.coefficient_and_slope(creepage)
-    }
-}
-
 /// Steps per on-core second of dither-opt's integrator (one simulated second per call,
 /// repeated to at least 0.3 s on-core), and the friction-law evaluations per step of the
 /// same run (counted in a second run).
@@ -134,12 +112,9 @@ fn run_rust(wheel_modes: usize, track_modes: usize) -> (f64, f64) {
         simulate(&system, &friction, &s)
     });
     let rate = out.steps as f64 / t.as_secs_f64();
-    let counting = Counting {
-        inner: friction,
-        calls: AtomicU64::new(0),
-    };
+    let counting = Counting::new(friction);
     let counted = simulate(&system, &counting, &s);
-    let per_step = counting.calls.load(Ordering::Relaxed) as f64 / counted.steps.max(1) as f64;
+    let per_step = counting.calls() as f64 / counted.steps.max(1) as f64;
     (rate, per_step)
 }
 
@@ -176,7 +151,13 @@ fn side_by_side() {
     }
 }
 
-fn integrator(c: &mut Criterion) {
+/// Criterion's steps per second against one size of the state (`sizes`), the other fixed.
+fn scaling(
+    c: &mut Criterion,
+    id: &str,
+    sizes: [usize; 4],
+    state: impl Fn(usize) -> (usize, usize),
+) {
     let mut group = c.benchmark_group("integrator");
     let duration = 0.05;
     let steps = (duration * SAMPLE_RATE) as u64;
@@ -184,32 +165,27 @@ fn integrator(c: &mut Criterion) {
     group.sample_size(10);
     group.measurement_time(Duration::from_secs(2));
     group.warm_up_time(Duration::from_millis(500));
-    for modes in [10usize, 20, 40, 80] {
-        let (system, friction) = sol_like_system(modes, TRACK_MODES);
+    for size in sizes {
+        let (wheel, track) = state(size);
+        let (system, friction) = sol_like_system(wheel, track);
         let s = settings(duration);
-        group.bench_with_input(BenchmarkId::new("wheel_modes", modes), &modes, |b, _| {
+        group.bench_with_input(BenchmarkId::new(id, size), &size, |b, _| {
             b.iter(|| simulate(&system, &friction, &s))
         });
     }
     group.finish();
 }
 
+fn integrator(c: &mut Criterion) {
+    scaling(c, "wheel_modes", [10, 20, 40, 80], |modes| {
+        (modes, TRACK_MODES)
+    });
+}
+
 fn track_order(c: &mut Criterion) {
-    let mut group = c.benchmark_group("integrator");
-    let duration = 0.05;
-    let steps = (duration * SAMPLE_RATE) as u64;
-    group.throughput(Throughput::Elements(steps));
-    group.sample_size(10);
-    group.measurement_time(Duration::from_secs(2));
-    group.warm_up_time(Duration::from_millis(500));
-    for track in [10usize, 20, 40, 80] {
-        let (system, friction) = sol_like_system(WHEEL_MODES, track);
-        let s = settings(duration);
-        group.bench_with_input(BenchmarkId::new("track_order", track), &track, |b, _| {
-            b.iter(|| simulate(&system, &friction, &s))
-        });
-    }
-    group.finish();
+    scaling(c, "track_order", [10, 20, 40, 80], |track| {
+        (WHEEL_MODES, track)
+    });
 }
 
 fn main() {
