@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use dither_opt::model::{DesignPoint, DesignProblem, Model};
 use dither_opt::optimise::Evaluator;
+use dither_opt::pareto::Resolution;
 use dither_opt::problem::{LoadedProblem, SourceText, CASE_STUDY_TOML};
 
 #[test]
@@ -28,6 +29,15 @@ fn effort_is_the_third_objective_and_is_the_drives_reactive_power() {
     let model = Model::build(&loaded).expect("model");
     let problem = DesignProblem::new(&model);
     assert_eq!(problem.n_objectives(), 3);
+    // The shipped 0.1 dB front resolution on both levels, and on the effort as a level.
+    assert_eq!(
+        problem.objective_resolutions(),
+        vec![
+            Resolution::Absolute(0.1),
+            Resolution::Absolute(0.1),
+            Resolution::Decibel(0.1)
+        ]
+    );
 
     let baseline = problem.judge(&DesignPoint::BASELINE);
     assert_eq!(baseline.objectives.len(), 3);

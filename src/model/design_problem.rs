@@ -13,6 +13,7 @@ use super::{ConditionFigures, DesignOutcome, DesignPoint, Model, ModelError, Rob
 use crate::actuator::limits;
 use crate::metrics::Weighting;
 use crate::optimise::{Category, Design, EvalState, Evaluation, Evaluator, LinearConstraint};
+use crate::pareto::Resolution;
 
 /// Names of the constraint slots, fixed for every category so that the optimiser sees one
 /// constraint vector; a limit an actuator does not have reads -1 (satisfied by a margin).
@@ -279,5 +280,16 @@ impl Evaluator for DesignProblem<'_> {
 
     fn evaluate(&self, design: &Design) -> Evaluation<DesignOutcome> {
         self.judge(&self.design_point(design))
+    }
+
+    /// `[design] front_resolution_db` on both levels, and on the effort as a level
+    /// (10 log10 of the VA).
+    fn objective_resolutions(&self) -> Vec<Resolution> {
+        let db = self.model.loaded.problem.design.front_resolution_db;
+        let mut resolutions = vec![Resolution::Absolute(db); 2];
+        if self.effort_objective() {
+            resolutions.push(Resolution::Decibel(db));
+        }
+        resolutions
     }
 }

@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use super::evaluation::{Category, Design, Evaluation, Evaluator};
 use super::trust_region::{MultiObjectiveTrustRegion, SearchState};
 use super::OptimiseError;
-use crate::pareto::{knee_index, non_dominated};
+use crate::pareto::{knee_index, resolved_front};
 
 /// Settings that shape the search (part of the checkpoint key).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -253,9 +253,10 @@ pub struct RunResult<D> {
     pub evaluations: Vec<(Design, Evaluation<D>)>,
     /// Label of every evaluation.
     pub labels: Vec<PointLabel>,
-    /// Indices of the merged feasible front, ordered by the first objective.
+    /// Indices of the merged feasible front at the evaluator's objective resolutions
+    /// ([`Evaluator::objective_resolutions`]), ordered by the first objective.
     pub front: Vec<usize>,
-    /// Per category, the indices of its own feasible front.
+    /// Per category, the indices of its own feasible front (at the same resolutions).
     pub category_fronts: Vec<Vec<usize>>,
     /// Index (into `evaluations`) of the knee of the merged front ([`crate::pareto::knee`]).
     pub knee: Option<usize>,
@@ -284,6 +285,7 @@ pub fn checkpoint_key<E: Evaluator>(
         "categories": evaluator.categories(),
         "objectives": evaluator.n_objectives(),
         "constraints": evaluator.n_constraints(),
+        "resolutions": evaluator.objective_resolutions(),
         "format": 1,
     });
     let text = serde_json::to_string(&identity).map_err(|e| OptimiseError::Setup(e.to_string()))?;
@@ -384,7 +386,10 @@ fn collect<D: Clone + Send + Sync + Serialize + serde::de::DeserializeOwned>(
     let feasible: Vec<usize> = (0..log.len()).filter(|i| log[*i].1.is_feasible()).collect();
     let front_of = |set: &[usize]| -> Vec<usize> {
         let pts: Vec<Vec<f64>> = set.iter().map(|i| log[*i].1.objectives.clone()).collect();
-        let mut f: Vec<usize> = non_dominated(&pts).into_iter().map(|k| set[k]).collect();
+        let mut f: Vec<usize> = resolved_front(&pts, &solver.resolutions)
+            .into_iter()
+            .map(|k| set[k])
+            .collect();
         f.sort_by(|a, b| log[*a].1.objectives[0].total_cmp(&log[*b].1.objectives[0]));
         f
     };

@@ -4,6 +4,8 @@
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
+use crate::pareto::Resolution;
+
 /// One design: a category (catalogue entry index) and its continuous variables, in the
 /// units and order of [`Category::variables`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -173,4 +175,11 @@ pub trait Evaluator: Sync {
 
     /// Evaluates one design. Failures are a [`EvalState::Failed`] state, not a panic.
     fn evaluate(&self, design: &Design) -> Evaluation<Self::Details>;
+
+    /// The smallest difference of each objective that counts: designs closer than it share
+    /// one front place ([`crate::pareto::resolution`]). Default: none (every difference
+    /// counts, the plain Pareto front).
+    fn objective_resolutions(&self) -> Vec<Resolution> {
+        Vec::new()
+    }
 }

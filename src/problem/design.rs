@@ -29,6 +29,14 @@ pub struct DesignInput {
     /// capacitance, the size of the amplifier it needs. Default false (two objectives).
     #[serde(default)]
     pub effort_objective: bool,
+    /// The smallest level difference that counts on the front, dB: designs whose peak and
+    /// total SPL (and effort, compared as 10 log10 of the VA) all lie within it share one
+    /// front place (epsilon-box dominance, [`crate::pareto::resolution`]); 0 = every
+    /// difference counts. Default 0.1 dB, the display resolution of a sound level meter
+    /// (IEC 61672-1). Without it, designs that leave the squeal as it is, and so differ
+    /// only in the fourth decimal of a dB, each take a front place.
+    #[serde(default = "default_front_resolution")]
+    pub front_resolution_db: f64,
     /// Optimiser settings (defaults: see [`OptimiserInput`]).
     #[serde(default)]
     pub optimiser: OptimiserInput,
@@ -166,6 +174,9 @@ fn default_amplitude() -> [f64; 2] {
 fn default_frequency() -> [f64; 2] {
     [1000.0, 20000.0]
 }
+fn default_front_resolution() -> f64 {
+    0.1
+}
 
 impl Default for DesignInput {
     fn default() -> Self {
@@ -174,6 +185,7 @@ impl Default for DesignInput {
             frequency_hz: default_frequency(),
             actuators: Vec::new(),
             effort_objective: false,
+            front_resolution_db: default_front_resolution(),
             optimiser: OptimiserInput::default(),
         }
     }
@@ -202,6 +214,7 @@ impl DesignInput {
                 format!("[{}, {}]", self.frequency_hz[0], self.frequency_hz[1]),
             );
         }
+        v.non_negative("front_resolution_db", self.front_resolution_db, "dB");
         v.section("optimiser", |v| self.optimiser.validate(v));
     }
 

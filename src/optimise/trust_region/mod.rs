@@ -39,7 +39,7 @@ use super::evaluation::{Category, Design, EvalState, Evaluation, Evaluator};
 use super::sampling::latin_hypercube;
 use super::scalarise::{project_admissible, EpsilonConstraint, Scaling};
 use super::OptimiseError;
-use crate::pareto::{hypervolume, non_dominated};
+use crate::pareto::{hypervolume, resolved_front, Resolution};
 
 /// Designs of one category whose variables all lie within this share of their ranges are
 /// one design: a proposal that close to an evaluated design takes its evaluation. 1e-7 is
@@ -88,6 +88,9 @@ pub struct MultiObjectiveTrustRegion<D> {
     categories: Vec<Category>,
     n_objectives: usize,
     n_constraints: usize,
+    /// The evaluator's objective resolutions: every front the search uses is at them.
+    #[serde(default)]
+    pub(super) resolutions: Vec<Resolution>,
     /// Every evaluation, in the order made.
     pub(super) log: Vec<(Design, Evaluation<D>)>,
     cache: EvaluationCache,
@@ -111,6 +114,7 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
             categories: Vec::new(),
             n_objectives: 0,
             n_constraints: 0,
+            resolutions: Vec::new(),
             log: Vec::new(),
             cache: EvaluationCache::default(),
             by_category: Vec::new(),
@@ -207,7 +211,8 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
             .find(|&i| self.same_within_resolution(&self.log[i].0, design))
     }
 
-    /// Feasible evaluations of a category (or of all when `None`) and their front.
+    /// Feasible evaluations of a category (or of all when `None`) and their front at the
+    /// objectives' resolution.
     fn front(&self, category: Option<usize>) -> Vec<usize> {
         let candidates: Vec<usize> = match category {
             Some(c) => self.by_category[c].clone(),
@@ -221,7 +226,7 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
             .iter()
             .map(|i| self.log[*i].1.objectives.clone())
             .collect();
-        non_dominated(&points)
+        resolved_front(&points, &self.resolutions)
             .into_iter()
             .map(|k| feasible[k])
             .collect()
@@ -420,6 +425,7 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
         validate_categories(&categories)?;
         self.n_objectives = ctx.evaluator.n_objectives();
         self.n_constraints = ctx.evaluator.n_constraints();
+        self.resolutions = ctx.evaluator.objective_resolutions();
         if self.n_objectives == 0 {
             return Err(OptimiseError::Setup(
                 "the evaluator has no objectives".into(),

@@ -1,0 +1,170 @@
+//! The front at the objectives' resolution: epsilon-box dominance (Laumanns, Thiele, Deb
+//! and Zitzler 2002, "Combining convergence and diversity in evolutionary multiobjective
+//! optimization", Evolutionary Computation 10(3)).
+//!
+//! Two designs whose levels differ by less than a meter can show are one design to the
+//! engineer, but exact dominance gives each its own front place: a simulated front then
+//! fills with designs that differ in the fourth decimal of a dB. Here objective space is cut
+//! into boxes of the resolution's size; a box is kept when no other occupied box dominates
+//! it, and each kept box keeps one design (one that no other design of the box dominates,
+//! the nearest to the box's best corner, the first evaluated on a tie). Every design left
+//! out is then within one resolution of a kept one in every objective (the paper's
+//! epsilon-approximation property): `kept_i <= left_out_i + resolution_i` on the scale of
+//! the resolution.
+
+use serde::{Deserialize, Serialize};
+
+use super::archive::{dominates, non_dominated};
+
+/// The smallest difference of one objective that counts.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Resolution {
+    /// Every difference counts (plain Pareto dominance).
+    Exact,
+    /// Differences below this, in the objective's own unit (e.g. dB for a level), do not
+    /// count.
+    Absolute(f64),
+    /// The objective is a positive power-like quantity compared on a level scale:
+    /// differences of `10 log10(value)` below this many dB do not count.
+    Decibel(f64),
+}
+
+impl Resolution {
+    /// The objective on the box scale (boxes of width 1) and its box number; `Exact`
+    /// keeps the value itself as its own box.
+    fn scaled(self, value: f64) -> (f64, f64) {
+        let s = match self {
+            Self::Exact => return (value, value),
+            Self::Absolute(eps) if eps > 0.0 => value / eps,
+            Self::Decibel(eps) if eps > 0.0 => 10.0 * value.log10() / eps,
+            Self::Absolute(_) | Self::Decibel(_) => return (value, value),
+        };
+        (s, s.floor())
+    }
+
+    /// Whether this resolution makes any difference at all.
+    fn is_exact(self) -> bool {
+        match self {
+            Self::Exact => true,
+            Self::Absolute(eps) | Self::Decibel(eps) => !(eps > 0.0),
+        }
+    }
+}
+
+/// Indices (ascending) of the front of `points` at `resolutions` (one per objective; an
+/// empty slice, or all [`Resolution::Exact`], gives [`non_dominated`]'s front).
+pub fn resolved_front(points: &[Vec<f64>], resolutions: &[Resolution]) -> Vec<usize> {
+    if resolutions.iter().all(|r| r.is_exact()) {
+        return non_dominated(points);
+    }
+    let resolution = |i: usize| resolutions.get(i).copied().unwrap_or(Resolution::Exact);
+    let scaled: Vec<Vec<(f64, f64)>> = points
+        .iter()
+        .map(|p| {
+            p.iter()
+                .enumerate()
+                .map(|(i, v)| resolution(i).scaled(*v))
+                .collect()
+        })
+        .collect();
+    let boxes: Vec<Vec<f64>> = scaled
+        .iter()
+        .map(|p| p.iter().map(|(_, b)| *b).collect())
+        .collect();
+    // One index per occupied, non-dominated box (`non_dominated` keeps the first of equal
+    // vectors), then the box's representative.
+    let mut front: Vec<usize> = non_dominated(&boxes)
+        .into_iter()
+        .map(|k| {
+            let members: Vec<usize> = (0..points.len()).filter(|j| boxes[*j] == boxes[k]).collect();
+            let corner_distance = |j: usize| -> f64 {
+                scaled[j]
+                    .iter()
+                    .map(|(s, b)| if (s - b).is_finite() { (s - b).powi(2) } else { 0.0 })
+                    .sum()
+            };
+            members
+                .iter()
+                .copied()
+                .filter(|j| !members.iter().any(|o| dominates(&points[*o], &points[*j])))
+                .min_by(|a, b| corner_distance(*a).total_cmp(&corner_distance(*b)).then(a.cmp(b)))
+                .unwrap_or(k)
+        })
+        .collect();
+    front.sort_unstable();
+    front
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_resolution_is_the_pareto_front() {
+        let pts = vec![vec![1.0, 5.0], vec![2.0, 2.0], vec![3.0, 3.0], vec![5.0, 1.0]];
+        assert_eq!(resolved_front(&pts, &[]), non_dominated(&pts));
+        assert_eq!(
+            resolved_front(&pts, &[Resolution::Exact, Resolution::Absolute(0.0)]),
+            non_dominated(&pts)
+        );
+    }
+
+    #[test]
+    fn designs_within_one_box_share_its_place() {
+        // Three designs equal to 0.1 dB in both levels (exactly, two of them trade off and
+        // one is dominated), and one a whole dB better in the second level.
+        let pts = vec![
+            vec![60.5064, 58.02],
+            vec![60.5066, 58.01],
+            vec![60.5067, 58.03],
+            vec![61.0, 57.0],
+        ];
+        let eps = [Resolution::Absolute(0.1); 2];
+        assert_eq!(non_dominated(&pts), vec![0, 1, 3]);
+        // Of the box's two undominated members, 1 is nearer the corner (60.5, 58.0).
+        assert_eq!(resolved_front(&pts, &eps), vec![1, 3]);
+        // One design per box: the undominated member nearer the corner, whatever the order.
+        let pts = vec![vec![60.509, 58.002], vec![60.501, 58.009], vec![60.5089, 58.0019]];
+        assert_eq!(resolved_front(&pts, &eps), vec![1]);
+        let reversed: Vec<Vec<f64>> = pts.iter().rev().cloned().collect();
+        assert_eq!(resolved_front(&reversed, &eps), vec![1]);
+    }
+
+    /// Laumanns et al. (2002), Theorem 1: every point is within one resolution of a kept
+    /// one in every objective.
+    #[test]
+    fn every_point_is_within_one_resolution_of_the_front() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for m in [2usize, 3] {
+            let pts: Vec<Vec<f64>> = (0..400)
+                .map(|_| {
+                    let x: Vec<f64> = (0..m).map(|_| rng.random::<f64>()).collect();
+                    let s: f64 = x.iter().sum();
+                    x.iter().map(|v| v / s + 0.05 * rng.random::<f64>()).collect()
+                })
+                .collect();
+            let eps = vec![Resolution::Absolute(0.03); m];
+            let front = resolved_front(&pts, &eps);
+            let exact = non_dominated(&pts);
+            assert!(front.len() < exact.len(), "{} !< {}", front.len(), exact.len());
+            for p in &pts {
+                assert!(front
+                    .iter()
+                    .any(|k| pts[*k].iter().zip(p).all(|(q, v)| *q <= v + 0.03)));
+            }
+            // No kept point dominates another.
+            for a in &front {
+                assert!(!front.iter().any(|b| dominates(&pts[*b], &pts[*a])));
+            }
+        }
+    }
+
+    #[test]
+    fn decibel_resolution_compares_levels_of_a_power() {
+        // 1.00 and 1.02 VA are 0.086 dB apart: one box at 0.1 dB; 1.05 VA (0.21 dB) is not.
+        let pts = vec![vec![50.0, 1.02], vec![50.0, 1.00], vec![49.0, 1.05]];
+        let eps = [Resolution::Absolute(0.1), Resolution::Decibel(0.1)];
+        assert_eq!(resolved_front(&pts, &eps), vec![1, 2]);
+    }
+}
