@@ -19,6 +19,12 @@ fn effort_is_the_third_objective_and_is_the_drives_reactive_power() {
             "[simulation]\nduration = 0.12\nanalysis_window = 0.05",
             1,
         )
+        // Whatever the shipped case study says, the key is set here.
+        .replacen(
+            "\neffort_objective = ",
+            "\n# shipped: effort_objective = ",
+            1,
+        )
         .replacen("\n[design]\n", "\n[design]\neffort_objective = true\n", 1);
     let loaded = LoadedProblem::from_source(
         SourceText::new("effort.toml", text),

@@ -241,3 +241,24 @@ fn friction_memory_time_is_checked_with_its_unit_and_its_rule_name() {
         "{msg}"
     );
 }
+
+#[test]
+fn amplitude_range_of_an_actuator_names_the_entry_and_the_unit() {
+    // A name that is not in the catalogue (the shipped rail-stack line renamed).
+    let edit = replace_line("rail-stack = [", "rail-stak = [0.5, 10.0]");
+    let text = edit(CASE_STUDY_TOML);
+    let msg = message(&load_edited(edit).unwrap_err());
+    let line = line_of(&text, "rail-stak = [0.5, 10.0]");
+    assert!(msg.starts_with(&format!("edited.toml:{line}:")), "{msg}");
+    assert!(
+        msg.contains("design.amplitude_v_by_actuator.rail-stak") && msg.contains("rail-stack"),
+        "{msg}"
+    );
+    // A known name with a range that is not increasing.
+    let edit = replace_line("wheel-patches = [", "wheel-patches = [20.0, 5.0]");
+    let msg = message(&load_edited(edit).unwrap_err());
+    assert!(
+        msg.contains("design.amplitude_v_by_actuator.wheel-patches") && msg.contains(" V"),
+        "{msg}"
+    );
+}

@@ -196,6 +196,8 @@ fn report_is_self_contained_names_designs_and_round_trips() {
     assert!(html.contains("85.0 dB (-33.0 dB vs no control)"));
     // A 5 % margin to the elongation limit is flagged.
     assert!(html.contains("is near the stack elongation limit"));
+    // The provenance says what stopped the search.
+    assert!(md.contains("| search stopped by | convergence: the hypervolume changed"));
     // Every figure the Markdown references exists beside it.
     for part in md.split("](").skip(1) {
         let file = &part[..part.find(')').expect("link end")];

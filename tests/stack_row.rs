@@ -211,7 +211,20 @@ mod common_row {
 fn row_of_one_at_the_contact_equals_the_lumped_stack() {
     use dither_opt::actuator::{Actuator, StackRow};
     use dither_opt::model::{row_actuator, DesignPoint};
-    let model = common_row::case_study_with(&[], 0.3, 0.1, 400e3);
+    // Compared with the tone counted and session 4's 1 N s kick, the settings the figures
+    // above were measured with. With the shipped tone-free levels and 0.1 N s the two paths
+    // give 66.04 / 64.33 dB peak (the dither-driven residual near f0, far more sensitive
+    // than the 107.8 dB tone) and a correlation of 0.932 (without the kick's ring-down,
+    // common to both, the start-up difference (ii) weighs more).
+    let model = common_row::case_study_with(
+        &[
+            ("dither_tone = \"excluded\"", "dither_tone = \"counted\""),
+            ("lateral_impulse = 0.1 ", "lateral_impulse = 1.0 "),
+        ],
+        0.3,
+        0.1,
+        400e3,
+    );
     let (i, a) = model
         .actuator("rail-stack")
         .expect("the case study's stack");

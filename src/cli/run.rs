@@ -56,7 +56,8 @@ fn sweeps(model: &Model) -> Vec<Sweep> {
     // (catalogue index, sweep kind 0 = V0 / 1 = f0, V0, f0)
     let mut jobs: Vec<SweepJob> = Vec::new();
     for (a, entry) in model.actuators.iter().enumerate() {
-        let vmax = d.amplitude_v[1].min(dither_opt::actuator::limits::max_amplitude(
+        let amplitude = d.amplitude_range(entry.actuator.name());
+        let vmax = amplitude[1].min(dither_opt::actuator::limits::max_amplitude(
             &entry.actuator,
             entry.actuator.bias(),
         ));
@@ -64,13 +65,13 @@ fn sweeps(model: &Model) -> Vec<Sweep> {
             jobs.push((
                 a,
                 0,
-                lerp([d.amplitude_v[0], vmax], i),
+                lerp([amplitude[0], vmax], i),
                 10_000f64.clamp(d.frequency_hz[0], d.frequency_hz[1]),
             ));
             jobs.push((
                 a,
                 1,
-                10f64.clamp(d.amplitude_v[0], vmax),
+                10f64.clamp(amplitude[0], vmax),
                 lerp(d.frequency_hz, i),
             ));
         }
@@ -427,6 +428,7 @@ pub fn run(args: &Args, quiet: bool, verbose: u8) -> Result<(), CliError> {
             run: record.clone(),
             evaluation_budget: Some(budget as u64),
             evaluations: Some(result.evaluations.len() as u64),
+            stop_reason: Some(result.stop_reason.describe().to_string()),
         });
 
         let dir = args

@@ -43,19 +43,22 @@ pub struct Args {
 /// catalogue entry.
 pub fn paper_designs(model: &Model) -> Vec<Subject> {
     let d = &model.loaded.problem.design;
-    let v0 = 10f64.clamp(d.amplitude_v[0], d.amplitude_v[1]);
     let f0 = 10_000f64.clamp(d.frequency_hz[0], d.frequency_hz[1]);
     model
         .actuators
         .iter()
         .enumerate()
-        .map(|(i, a)| Subject {
-            label: format!("{}-{v0}V-{}kHz", a.actuator.name(), f0 / 1e3),
-            design: DesignPoint {
-                actuator: Some(i),
-                amplitude: v0,
-                frequency: f0,
-            },
+        .map(|(i, a)| {
+            let amplitude = d.amplitude_range(a.actuator.name());
+            let v0 = 10f64.clamp(amplitude[0], amplitude[1]);
+            Subject {
+                label: format!("{}-{v0}V-{}kHz", a.actuator.name(), f0 / 1e3),
+                design: DesignPoint {
+                    actuator: Some(i),
+                    amplitude: v0,
+                    frequency: f0,
+                },
+            }
         })
         .collect()
 }

@@ -139,7 +139,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                     .map_or(String::new(), |t| {
                         format!(" (squeal {:.1})", t.without_tone.peak_spl_db)
                     });
-                db(o.metrics.map(|m| m.peak_spl_db)) + &without
+                let heard = o.metrics.as_ref().map(|m| {
+                    m.dither_tone
+                        .map_or(m.peak_spl_db, |t| t.with_tone.peak_spl_db)
+                });
+                db(heard) + &without
             } else {
                 format!("no figure ({})", o.state.describe())
             };
@@ -162,8 +166,23 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             .join(", ")
     };
 
-    let peak_of = |o: &DesignOutcome| m(o).map(|x| x.peak_spl_db);
-    let total_of = |o: &DesignOutcome| m(o).map(|x| x.total(weighting));
+    // What the receiver hears, the dither's tone included, whatever `[radiation]
+    // dither_tone` makes the headline: (peak dB, its frequency Hz, total dB).
+    let heard = |o: &DesignOutcome| {
+        m(o).map(|x| match x.dither_tone {
+            Some(t) => (
+                t.with_tone.peak_spl_db,
+                t.with_tone.peak_frequency_hz,
+                match weighting {
+                    dither_opt::metrics::Weighting::A => t.with_tone.total_spl_dba,
+                    dither_opt::metrics::Weighting::Z => t.with_tone.total_spl_db,
+                },
+            ),
+            None => (x.peak_spl_db, x.peak_frequency_hz, x.total(weighting)),
+        })
+    };
+    let peak_of = |o: &DesignOutcome| heard(o).map(|h| h.0);
+    let total_of = |o: &DesignOutcome| heard(o).map(|h| h.2);
     let base_peak = peak_of(&base.1);
     let squeal_of = |o: &DesignOutcome| {
         m(o).and_then(|x| x.dither_tone)
@@ -193,10 +212,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         _ => None,
     };
     let unstable: Vec<_> = stability.unstable().collect();
-    let mode_text = |o: &DesignOutcome| {
-        m(o).map_or("-".into(), |x| {
-            format!("{:.0} Hz, mode {:?}", x.peak_frequency_hz, o.peak_mode)
-        })
+    let mode_text = |o: &DesignOutcome| match (m(o), heard(o)) {
+        (Some(x), Some((_, f, _))) if f == x.peak_frequency_hz => {
+            format!("{f:.0} Hz, mode {:?}", o.peak_mode)
+        }
+        (_, Some((_, f, _))) => format!("{f:.0} Hz, the dither's tone"),
+        _ => "-".into(),
     };
     let rows = vec![
         ValidationRow {

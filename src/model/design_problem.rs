@@ -243,17 +243,18 @@ impl Evaluator for DesignProblem<'_> {
                         bound: row.upper - row.coefficients[0] * bias,
                     })
                     .collect();
+                let amplitude = d.amplitude_range(a.actuator.name());
                 let mut category = Category::with_bounds(
                     a.actuator.name(),
                     &[
-                        ("amplitude_v", d.amplitude_v[0], d.amplitude_v[1]),
+                        ("amplitude_v", amplitude[0], amplitude[1]),
                         ("frequency_hz", d.frequency_hz[0], d.frequency_hz[1]),
                     ],
                 );
                 category.linear_constraints = linear;
                 // Narrow valleys at the structure's resonances: seed the dither frequency with
                 // the wheel's natural frequencies in the band (at mid amplitude).
-                let mid = 0.5 * (d.amplitude_v[0] + d.amplitude_v[1]);
+                let mid = 0.5 * (amplitude[0] + amplitude[1]);
                 category.seed_points = a
                     .wheel
                     .modes

@@ -111,6 +111,21 @@ pub enum StopReason {
     Interrupted,
 }
 
+impl StopReason {
+    /// What stopped the run, for reports ("the evaluation budget", ...).
+    pub fn describe(self) -> &'static str {
+        match self {
+            Self::EvaluationBudget => "the evaluation budget",
+            Self::WallTime => "the wall-time budget",
+            Self::Converged => {
+                "convergence: the hypervolume changed less than the tolerance over the window"
+            }
+            Self::Exhausted => "exhaustion: every subproblem converged and no front gap is left",
+            Self::Interrupted => "an interruption (Ctrl-C), after the running batch",
+        }
+    }
+}
+
 /// The hypervolume of the merged feasible front after a batch.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HypervolumeRecord {

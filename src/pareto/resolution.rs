@@ -46,7 +46,8 @@ impl Resolution {
     fn is_exact(self) -> bool {
         match self {
             Self::Exact => true,
-            Self::Absolute(eps) | Self::Decibel(eps) => !(eps > 0.0),
+            // A NaN or non-positive width resolves nothing.
+            Self::Absolute(eps) | Self::Decibel(eps) => eps.is_nan() || eps <= 0.0,
         }
     }
 }
@@ -76,18 +77,30 @@ pub fn resolved_front(points: &[Vec<f64>], resolutions: &[Resolution]) -> Vec<us
     let mut front: Vec<usize> = non_dominated(&boxes)
         .into_iter()
         .map(|k| {
-            let members: Vec<usize> = (0..points.len()).filter(|j| boxes[*j] == boxes[k]).collect();
+            let members: Vec<usize> = (0..points.len())
+                .filter(|j| boxes[*j] == boxes[k])
+                .collect();
             let corner_distance = |j: usize| -> f64 {
                 scaled[j]
                     .iter()
-                    .map(|(s, b)| if (s - b).is_finite() { (s - b).powi(2) } else { 0.0 })
+                    .map(|(s, b)| {
+                        if (s - b).is_finite() {
+                            (s - b).powi(2)
+                        } else {
+                            0.0
+                        }
+                    })
                     .sum()
             };
             members
                 .iter()
                 .copied()
                 .filter(|j| !members.iter().any(|o| dominates(&points[*o], &points[*j])))
-                .min_by(|a, b| corner_distance(*a).total_cmp(&corner_distance(*b)).then(a.cmp(b)))
+                .min_by(|a, b| {
+                    corner_distance(*a)
+                        .total_cmp(&corner_distance(*b))
+                        .then(a.cmp(b))
+                })
                 .unwrap_or(k)
         })
         .collect();
@@ -101,7 +114,12 @@ mod tests {
 
     #[test]
     fn exact_resolution_is_the_pareto_front() {
-        let pts = vec![vec![1.0, 5.0], vec![2.0, 2.0], vec![3.0, 3.0], vec![5.0, 1.0]];
+        let pts = vec![
+            vec![1.0, 5.0],
+            vec![2.0, 2.0],
+            vec![3.0, 3.0],
+            vec![5.0, 1.0],
+        ];
         assert_eq!(resolved_front(&pts, &[]), non_dominated(&pts));
         assert_eq!(
             resolved_front(&pts, &[Resolution::Exact, Resolution::Absolute(0.0)]),
@@ -124,7 +142,11 @@ mod tests {
         // Of the box's two undominated members, 1 is nearer the corner (60.5, 58.0).
         assert_eq!(resolved_front(&pts, &eps), vec![1, 3]);
         // One design per box: the undominated member nearer the corner, whatever the order.
-        let pts = vec![vec![60.509, 58.002], vec![60.501, 58.009], vec![60.5089, 58.0019]];
+        let pts = vec![
+            vec![60.509, 58.002],
+            vec![60.501, 58.009],
+            vec![60.5089, 58.0019],
+        ];
         assert_eq!(resolved_front(&pts, &eps), vec![1]);
         let reversed: Vec<Vec<f64>> = pts.iter().rev().cloned().collect();
         assert_eq!(resolved_front(&reversed, &eps), vec![1]);
@@ -141,13 +163,20 @@ mod tests {
                 .map(|_| {
                     let x: Vec<f64> = (0..m).map(|_| rng.random::<f64>()).collect();
                     let s: f64 = x.iter().sum();
-                    x.iter().map(|v| v / s + 0.05 * rng.random::<f64>()).collect()
+                    x.iter()
+                        .map(|v| v / s + 0.05 * rng.random::<f64>())
+                        .collect()
                 })
                 .collect();
             let eps = vec![Resolution::Absolute(0.03); m];
             let front = resolved_front(&pts, &eps);
             let exact = non_dominated(&pts);
-            assert!(front.len() < exact.len(), "{} !< {}", front.len(), exact.len());
+            assert!(
+                front.len() < exact.len(),
+                "{} !< {}",
+                front.len(),
+                exact.len()
+            );
             for p in &pts {
                 assert!(front
                     .iter()

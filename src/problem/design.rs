@@ -18,6 +18,12 @@ pub struct DesignInput {
     /// Range of the voltage amplitude V0 searched, V. Default [1, 50] V.
     #[serde(default = "default_amplitude")]
     pub amplitude_v: [f64; 2],
+    /// Ranges of V0 for particular catalogue entries (by name), V, in place of
+    /// `amplitude_v`: actuators differ in authority by orders of magnitude (the case
+    /// study's rail stack blocks 1.6 kN per volt, a web patch pushes 23 N per volt), so one
+    /// range is too wide for one and too narrow for the other. Default: none.
+    #[serde(default)]
+    pub amplitude_v_by_actuator: std::collections::BTreeMap<String, [f64; 2]>,
     /// Range of the dither frequency f0 searched, Hz. Default [1, 20] kHz.
     #[serde(default = "default_frequency")]
     pub frequency_hz: [f64; 2],
@@ -182,6 +188,7 @@ impl Default for DesignInput {
     fn default() -> Self {
         Self {
             amplitude_v: default_amplitude(),
+            amplitude_v_by_actuator: Default::default(),
             frequency_hz: default_frequency(),
             actuators: Vec::new(),
             effort_objective: false,
@@ -192,15 +199,31 @@ impl Default for DesignInput {
 }
 
 impl DesignInput {
+    /// The V0 range searched for the catalogue entry `actuator`, V.
+    pub fn amplitude_range(&self, actuator: &str) -> [f64; 2] {
+        self.amplitude_v_by_actuator
+            .get(actuator)
+            .copied()
+            .unwrap_or(self.amplitude_v)
+    }
+
     pub(super) fn validate(&self, v: &mut Validator) {
-        v.increasing_range("amplitude_v", self.amplitude_v[0], self.amplitude_v[1], "V");
-        if self.amplitude_v[0] < 0.0 {
-            v.fail(
-                "amplitude_v",
-                "a non-negative amplitude range in V",
-                format!("[{}, {}]", self.amplitude_v[0], self.amplitude_v[1]),
-            );
-        }
+        let amplitude = |v: &mut Validator, key: &str, range: [f64; 2]| {
+            v.increasing_range(key, range[0], range[1], "V");
+            if range[0] < 0.0 {
+                v.fail(
+                    key,
+                    "a non-negative amplitude range in V",
+                    format!("[{}, {}]", range[0], range[1]),
+                );
+            }
+        };
+        amplitude(v, "amplitude_v", self.amplitude_v);
+        v.section("amplitude_v_by_actuator", |v| {
+            for (name, range) in &self.amplitude_v_by_actuator {
+                amplitude(v, name, *range);
+            }
+        });
         v.increasing_range(
             "frequency_hz",
             self.frequency_hz[0],
@@ -230,6 +253,17 @@ impl DesignInput {
                     );
                 }
             }
+            v.section("amplitude_v_by_actuator", |v| {
+                for name in self.amplitude_v_by_actuator.keys() {
+                    if !catalogue.contains(name) {
+                        v.fail(
+                            name,
+                            format!("the name of a catalogue entry ({:?})", catalogue.names()),
+                            format!("{name:?}"),
+                        );
+                    }
+                }
+            });
         });
     }
 }

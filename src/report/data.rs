@@ -426,6 +426,9 @@ pub struct Provenance {
     pub evaluation_budget: Option<u64>,
     /// Evaluations done.
     pub evaluations: Option<u64>,
+    /// What stopped the search ([`crate::optimise::StopReason::describe`]).
+    #[serde(default)]
+    pub stop_reason: Option<String>,
 }
 
 /// Kind of warning, for grouping.

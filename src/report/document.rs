@@ -447,6 +447,10 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
                     vec!["evaluation budget".into(), opt(pv.evaluation_budget)],
                     vec!["evaluations".into(), opt(pv.evaluations)],
                     vec![
+                        "search stopped by".into(),
+                        pv.stop_reason.clone().unwrap_or_else(|| "-".into()),
+                    ],
+                    vec![
                         "sensitivity evaluations".into(),
                         data.sensitivity_study.as_ref().map_or("-".into(), |s| {
                             format!("{} ({:.1} s)", s.study.evaluations, s.wall_time_s)

@@ -2,6 +2,7 @@
 
 use std::f64::consts::PI;
 
+use dither_opt::optimise::StopReason;
 use dither_opt::report::data::*;
 use dither_opt::report::output::sha256_hex;
 use dither_opt::report::RunRecord;
@@ -271,6 +272,7 @@ pub fn full_data() -> ReportData {
             run,
             evaluation_budget: Some(100),
             evaluations: Some(80),
+            stop_reason: Some(StopReason::Converged.describe().to_string()),
         }),
         warnings: vec![Warning {
             kind: WarningKind::Calibrated,
