@@ -96,12 +96,18 @@ impl DitherBand {
     /// Whether bin `k` belongs to the dither or one of its harmonics: within the band
     /// k f0 (1 +- relative_bandwidth / 2) widened by 1/24 octave of leakage either side.
     fn holds(&self, spectrum: &Spectrum, k: usize) -> bool {
-        let f = spectrum.frequency(k);
-        let harmonic = (f / self.frequency_hz).round().max(1.0);
-        let centre = harmonic * self.frequency_hz;
         let guard = (spectrum.window.main_lobe_bins() + 1) as f64 * spectrum.frequency_step_hz;
+        self.covers(spectrum.frequency(k), guard)
+    }
+
+    /// Whether the frequency `frequency_hz` falls in the band left out around f0 or one of
+    /// its harmonics, the band being at least `guard_hz` either side (the window's main
+    /// lobe and one bin).
+    pub fn covers(&self, frequency_hz: f64, guard_hz: f64) -> bool {
+        let harmonic = (frequency_hz / self.frequency_hz).round().max(1.0);
+        let centre = harmonic * self.frequency_hz;
         let spread = 0.5 * self.relative_bandwidth + (2f64.powf(TONE_HALF_WIDTH_OCTAVES) - 1.0);
-        (f - centre).abs() <= (centre * spread).max(guard)
+        (frequency_hz - centre).abs() <= (centre * spread).max(guard_hz)
     }
 }
 
@@ -143,4 +149,24 @@ pub fn split(
         },
         squeal_prominence_db: prominence_db(spectrum, rest.bin),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_band_covers_f0_and_its_harmonics_within_a_24th_of_an_octave() {
+        // 2^(1/24) - 1 = 2.93 %: the case study's squeal harmonic at 1747 Hz is in the band
+        // of f0 = 1716 Hz (1.8 % away) and of its harmonic 2 f0 = 3432 Hz only near 3494 Hz.
+        let sine = DitherBand::tone(1716.0);
+        assert!(sine.covers(1747.0, 16.6));
+        assert!(sine.covers(1716.0 * 1.029, 16.6));
+        assert!(!sine.covers(1716.0 * 1.030, 16.6));
+        assert!(sine.covers(3494.0, 16.6));
+        assert!(!sine.covers(1000.0, 16.6));
+        // Below 1/24 octave the guard decides: 16.6 Hz is 3 bins of 5.5 Hz at 100 Hz.
+        let low = DitherBand::tone(100.0);
+        assert!(low.covers(116.0, 16.6) && !low.covers(117.0, 16.6));
+    }
 }
