@@ -49,12 +49,17 @@ fn shipped_example_is_the_case_study_plus_the_robust_section() {
     )
     .unwrap();
     assert_eq!(robust.remove("robust"), section.get("robust").cloned());
-    for key in ["name", "description"] {
-        robust.remove(key);
-    }
     let mut case = case;
-    for key in ["name", "description"] {
-        case.remove(key);
+    for table in [&mut robust, &mut case] {
+        for key in ["name", "description"] {
+            table.remove(key);
+        }
+        // The robust example's own budget (make-robust.sh): a design costs a simulation
+        // per condition.
+        table["design"]["optimiser"]
+            .as_table_mut()
+            .expect("[design.optimiser]")
+            .remove("max_evaluations");
     }
     assert_eq!(
         robust, case,
