@@ -466,3 +466,23 @@ fn quiet_progress_is_hidden() {
     assert_eq!(p.position(), 3);
     p.finish("done");
 }
+
+/// A robust design's levels are the worst case over its conditions: the report compares them
+/// with no control judged the same way (the worst case of no control), not with the nominal
+/// no control.
+#[test]
+fn robust_designs_are_compared_with_the_robust_no_control() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut data = full_data();
+    data.robust_baseline = Some(dither_opt::model::RobustFigures {
+        statistic: "worst case".into(),
+        peak_spl_db: 120.0,
+        total_spl_db: 119.0,
+        conditions: Vec::new(),
+    });
+    write_report(tmp.path(), &data).expect("report");
+    let md = fs::read_to_string(tmp.path().join("report.md")).expect("md");
+    // The knee's peak is 85.0 dB: 35 dB below the worst-case 120 dB (33 below the nominal).
+    assert!(md.contains("85.0 dB (-35.0 dB vs no control)"), "{md}");
+    assert!(!md.contains("85.0 dB (-33.0 dB vs no control)"));
+}

@@ -48,17 +48,18 @@ pub(super) fn robust_blocks(r: &crate::model::RobustFigures, explain: bool, out:
 
 pub(super) fn design_blocks(data: &ReportData, d: &DesignSummary, out: &mut Vec<Block>) {
     let base = data.baseline.as_ref();
+    // A robust design's levels are the robust statistic over the conditions: they are
+    // compared with no control judged the same way (the nominal figures below, such as the
+    // level with the other treatment of the tone, with the nominal no control).
+    let (base_peak, base_total) = match (&data.robust_baseline, base) {
+        (Some(r), _) => (Some(r.peak_spl_db), Some(r.total_spl_db)),
+        (None, b) => (b.map(|b| b.peak_spl_db), b.map(|b| b.total_spl_db)),
+    };
     let mut rows = vec![
         vec!["actuator".to_string(), d.actuator.clone()],
         vec!["design variables".to_string(), variables_text(&d.variables)],
-        vec![
-            "peak SPL".to_string(),
-            change(d.peak_spl_db, base.map(|b| b.peak_spl_db)),
-        ],
-        vec![
-            "total SPL".to_string(),
-            change(d.total_spl_db, base.map(|b| b.total_spl_db)),
-        ],
+        vec!["peak SPL".to_string(), change(d.peak_spl_db, base_peak)],
+        vec!["total SPL".to_string(), change(d.total_spl_db, base_total)],
     ];
     if let Some(t) = &d.dither_tone {
         let (now, other) = if t.counted {
