@@ -506,9 +506,6 @@ fn evaluations_csv(result: &optimise::RunResult<DesignOutcome>) -> String {
     s
 }
 
-/// A warning for every recommended design that is not quieter than no control in the
-/// objective it is recommended for: the search found nothing better there, and the report
-/// must not read as if it had.
 /// Front designs that still squeal as without control (peak within 2 % of its frequency)
 /// while a left-out dither-tone band (`[radiation] dither_tone = "excluded"`) holds one of
 /// the squeal's harmonics that carry its total: a harmonic whose one-third-octave band,
@@ -580,6 +577,9 @@ fn tone_bands_holding_squeal(
         .collect()
 }
 
+/// A warning for every recommended design that is not quieter than no control in the
+/// objective it is recommended for: the search found nothing better there, and the report
+/// must not read as if it had.
 fn louder_than_no_control(data: &ReportData) -> Vec<Warning> {
     // A robust design is compared with no control judged the same way.
     let base = match (&data.robust_baseline, &data.baseline) {
