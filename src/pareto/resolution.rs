@@ -33,21 +33,22 @@ impl Resolution {
     /// The objective on the box scale (boxes of width 1) and its box number; `Exact`
     /// keeps the value itself as its own box.
     fn scaled(self, value: f64) -> (f64, f64) {
-        let s = match self {
-            Self::Exact => return (value, value),
-            Self::Absolute(eps) if eps > 0.0 => value / eps,
-            Self::Decibel(eps) if eps > 0.0 => 10.0 * value.log10() / eps,
-            Self::Absolute(_) | Self::Decibel(_) => return (value, value),
+        let Some(width) = self.width() else {
+            return (value, value);
         };
+        let s = match self {
+            Self::Decibel(_) => 10.0 * value.log10(),
+            _ => value,
+        } / width;
         (s, s.floor())
     }
 
-    /// Whether this resolution makes any difference at all.
-    fn is_exact(self) -> bool {
+    /// The box width, on the objective's scale; `None` where every difference counts
+    /// (`Exact`, and a NaN or non-positive width, which resolves nothing).
+    fn width(self) -> Option<f64> {
         match self {
-            Self::Exact => true,
-            // A NaN or non-positive width resolves nothing.
-            Self::Absolute(eps) | Self::Decibel(eps) => eps.is_nan() || eps <= 0.0,
+            Self::Exact => None,
+            Self::Absolute(eps) | Self::Decibel(eps) => (eps > 0.0).then_some(eps),
         }
     }
 }
@@ -55,7 +56,7 @@ impl Resolution {
 /// Indices (ascending) of the front of `points` at `resolutions` (one per objective; an
 /// empty slice, or all [`Resolution::Exact`], gives [`non_dominated`]'s front).
 pub fn resolved_front(points: &[Vec<f64>], resolutions: &[Resolution]) -> Vec<usize> {
-    if resolutions.iter().all(|r| r.is_exact()) {
+    if resolutions.iter().all(|r| r.width().is_none()) {
         return non_dominated(points);
     }
     let resolution = |i: usize| resolutions.get(i).copied().unwrap_or(Resolution::Exact);

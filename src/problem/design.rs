@@ -243,25 +243,22 @@ impl DesignInput {
 
     /// Checks against the catalogue (names exist).
     pub(super) fn validate_against(&self, catalogue: &ActuatorCatalogue, v: &mut Validator) {
+        let known = |v: &mut Validator, key: &str, name: &str| {
+            if !catalogue.contains(name) {
+                v.fail(
+                    key,
+                    format!("the name of a catalogue entry ({:?})", catalogue.names()),
+                    format!("{name:?}"),
+                );
+            }
+        };
         v.section("design", |v| {
             for (i, name) in self.actuators.iter().enumerate() {
-                if !catalogue.contains(name) {
-                    v.fail(
-                        &format!("actuators[{i}]"),
-                        format!("the name of a catalogue entry ({:?})", catalogue.names()),
-                        format!("{name:?}"),
-                    );
-                }
+                known(v, &format!("actuators[{i}]"), name);
             }
             v.section("amplitude_v_by_actuator", |v| {
                 for name in self.amplitude_v_by_actuator.keys() {
-                    if !catalogue.contains(name) {
-                        v.fail(
-                            name,
-                            format!("the name of a catalogue entry ({:?})", catalogue.names()),
-                            format!("{name:?}"),
-                        );
-                    }
+                    known(v, name, name);
                 }
             });
         });
