@@ -139,11 +139,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                     .map_or(String::new(), |t| {
                         format!(" (squeal {:.1})", t.without_tone.peak_spl_db)
                     });
-                let heard = o.metrics.as_ref().map(|m| {
-                    m.dither_tone
-                        .map_or(m.peak_spl_db, |t| t.with_tone.peak_spl_db)
-                });
-                db(heard) + &without
+                db(o.metrics.as_ref().map(|m| m.with_tone().peak_spl_db)) + &without
             } else {
                 format!("no figure ({})", o.state.describe())
             };
@@ -167,22 +163,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     };
 
     // What the receiver hears, the dither's tone included, whatever `[radiation]
-    // dither_tone` makes the headline: (peak dB, its frequency Hz, total dB).
-    let heard = |o: &DesignOutcome| {
-        m(o).map(|x| match x.dither_tone {
-            Some(t) => (
-                t.with_tone.peak_spl_db,
-                t.with_tone.peak_frequency_hz,
-                match weighting {
-                    dither_opt::metrics::Weighting::A => t.with_tone.total_spl_dba,
-                    dither_opt::metrics::Weighting::Z => t.with_tone.total_spl_db,
-                },
-            ),
-            None => (x.peak_spl_db, x.peak_frequency_hz, x.total(weighting)),
-        })
-    };
-    let peak_of = |o: &DesignOutcome| heard(o).map(|h| h.0);
-    let total_of = |o: &DesignOutcome| heard(o).map(|h| h.2);
+    // dither_tone` makes the headline.
+    let heard = |o: &DesignOutcome| m(o).map(|x| x.with_tone());
+    let peak_of = |o: &DesignOutcome| heard(o).map(|h| h.peak_spl_db);
+    let total_of = |o: &DesignOutcome| heard(o).map(|h| h.total(weighting));
     let base_peak = peak_of(&base.1);
     let squeal_of = |o: &DesignOutcome| {
         m(o).and_then(|x| x.dither_tone)
@@ -212,12 +196,15 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         _ => None,
     };
     let unstable: Vec<_> = stability.unstable().collect();
-    let mode_text = |o: &DesignOutcome| match (m(o), heard(o)) {
-        (Some(x), Some((_, f, _))) if f == x.peak_frequency_hz => {
-            format!("{f:.0} Hz, mode {:?}", o.peak_mode)
+    let mode_text = |o: &DesignOutcome| match m(o) {
+        Some(x) if x.with_tone().peak_frequency_hz == x.peak_frequency_hz => {
+            format!("{:.0} Hz, mode {:?}", x.peak_frequency_hz, o.peak_mode)
         }
-        (_, Some((_, f, _))) => format!("{f:.0} Hz, the dither's tone"),
-        _ => "-".into(),
+        Some(x) => format!(
+            "{:.0} Hz, the dither's tone",
+            x.with_tone().peak_frequency_hz
+        ),
+        None => "-".into(),
     };
     let rows = vec![
         ValidationRow {

@@ -134,10 +134,23 @@ pub struct AcousticMetrics {
 impl AcousticMetrics {
     /// The total SPL under `weighting`, dB.
     pub fn total(&self, weighting: Weighting) -> f64 {
-        match weighting {
-            Weighting::A => self.total_spl_dba,
-            Weighting::Z => self.total_spl_db,
+        self.headline().total(weighting)
+    }
+
+    /// The headline figures (peak and totals above).
+    pub fn headline(&self) -> Headline {
+        Headline {
+            peak_spl_db: self.peak_spl_db,
+            peak_frequency_hz: self.peak_frequency_hz,
+            total_spl_db: self.total_spl_db,
+            total_spl_dba: self.total_spl_dba,
         }
+    }
+
+    /// The figures with the dither's tone in them (what the receiver hears), whichever
+    /// figures `[radiation] dither_tone` makes the headline.
+    pub fn with_tone(&self) -> Headline {
+        self.dither_tone.map_or(self.headline(), |t| t.with_tone)
     }
 
     /// The metrics of a spectrum.

@@ -52,6 +52,16 @@ pub struct Headline {
     pub total_spl_dba: f64,
 }
 
+impl Headline {
+    /// The total SPL under `weighting`, dB.
+    pub fn total(&self, weighting: Weighting) -> f64 {
+        match weighting {
+            Weighting::A => self.total_spl_dba,
+            Weighting::Z => self.total_spl_db,
+        }
+    }
+}
+
 /// The dither tone and the figures with and without it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DitherToneFigures {
