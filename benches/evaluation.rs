@@ -118,7 +118,12 @@ fn profile(model: &Model, label: &str, design: &DesignPoint) {
     let pressure = pressure.unwrap_or_default();
     let first = first.min(pressure.len());
     let (t_metrics, metrics) = best_of(REPS, || {
-        SpectrumAnalyzer::new().metrics(&pressure[first..], out.sample_rate, &model.metrics)
+        SpectrumAnalyzer::new().metrics_with_dither(
+            &pressure[first..],
+            out.sample_rate,
+            &model.metrics,
+            model.dither_band(design),
+        )
     });
     let (t_limits, _) = best_of(REPS, || steady_and_limits(model, design, &out));
     let staged = t_system + t_sim + t_radiation + t_metrics + t_limits;
@@ -174,7 +179,10 @@ fn profile(model: &Model, label: &str, design: &DesignPoint) {
             t_sim.saturating_sub(t_sim_quiet),
         ),
         ("radiation (`Radiator::pressure`)", t_radiation),
-        ("spectra + metrics (`SpectrumAnalyzer::metrics`)", t_metrics),
+        (
+            "spectra + metrics, dither lines fitted (`SpectrumAnalyzer::metrics_with_dither`)",
+            t_metrics,
+        ),
         ("coupled system (`Model::system`)", t_system),
         (
             "steady figures (lock-in at f0) + actuator limits (`limits::evaluate`)",

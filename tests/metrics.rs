@@ -381,13 +381,18 @@ fn a_random_dither_band_is_told_apart_as_a_whole() {
             *x += y;
         }
     }
+    // The squeal margin out of reach: no harmonic of the squeal is put back into the band
+    // (24 x 365 Hz to 30 x 365 Hz lie in it; a_squeal_harmonic_beside_the_dither_counts
+    // tests that rule), this test is of the band alone.
     let settings = MetricsSettings {
         band_hz: [50.0, 20_000.0],
+        squeal_prominence_db: f64::INFINITY,
         ..MetricsSettings::default()
     };
     let band = DitherBand {
         frequency_hz: 10_000.0,
         relative_bandwidth: drive.relative_bandwidth(),
+        exact_lines: false,
     };
     let m = SpectrumAnalyzer::new()
         .metrics_with_dither(&p, fs, &settings, Some(band))
@@ -408,4 +413,72 @@ fn a_random_dither_band_is_told_apart_as_a_whole() {
         .metrics_with_dither(&p, fs, &settings, Some(DitherBand::tone(10_000.0)))
         .unwrap();
     assert!(as_sine.dither_tone.unwrap().without_tone.peak_spl_db > 110.0);
+}
+
+/// A squeal harmonic 35 Hz (7 bins) from a sine dither 26 dB louder lies in the band left
+/// out around the dither (1/24 octave, 50 Hz). While the squeal sounds, the harmonic's bins
+/// (+-3 bins) are put back, so the squeal's total is the mean squares of fundamental and
+/// harmonic summed (definition of a band level, IEC 61672-1). With the exact line
+/// subtracted first the bins are clean of it (0.005 dB); unsubtracted (a drive that is not
+/// exact lines) they hold its Hann leakage from 3.5 bins off and more, below -40 dB (Harris
+/// 1978 Table I), between 0.01 and 0.1 dB here. Without squeal the band stays out.
+#[test]
+fn a_squeal_harmonic_beside_the_dither_counts() {
+    // 5 Hz bins: 350 and 1750 Hz on bins, the dither midway between two (its leakage worst).
+    let (fs, n) = (48_000.0, 9600);
+    let (fundamental, fifth, dither) = (
+        tone(0.2, 350.0, fs, n),
+        tone(0.1, 1750.0, fs, n),
+        tone(2.0, 1717.5, fs, n),
+    );
+    let noise = white(1e-4, n, 9);
+    let p: Vec<f64> = (0..n)
+        .map(|i| fundamental[i] + fifth[i] + dither[i] + noise[i])
+        .collect();
+    let settings = MetricsSettings {
+        band_hz: [50.0, 5_000.0],
+        dither_tone: dither_opt::metrics::DitherTone::Excluded,
+        ..MetricsSettings::default()
+    };
+    let mut analyser = SpectrumAnalyzer::new();
+    let squeal_alone = rms_to_db((0.2f64.powi(2) + 0.1f64.powi(2)).sqrt());
+    // Exact lines: subtracted; the fifth harmonic counts, the tone does not. The bands of
+    // 1715 Hz (+-50 Hz) and 2 x 1715 Hz (+-100 Hz) hold 5 x and 10 x 350 Hz: two put back.
+    let sine = analyser
+        .metrics_with_dither(&p, fs, &settings, Some(DitherBand::tone(1717.5)))
+        .unwrap();
+    let t = sine.dither_tone.unwrap();
+    assert!(sine.squeal && t.harmonics_put_back == 2, "{t:?}");
+    assert!(
+        (sine.total_spl_db - squeal_alone).abs() < 0.005,
+        "{} against {squeal_alone}",
+        sine.total_spl_db
+    );
+    assert!((sine.peak_spl_db - rms_to_db(0.2)).abs() < 0.01);
+    // Midway between bins a Hann window reads a tone 1.42 dB low (Harris 1978 Table I).
+    let scalloped = t.tone_spl_db - rms_to_db(2.0);
+    assert!((scalloped + 1.42).abs() < 0.01, "{scalloped}");
+    // Not exact lines: the same bins put back, with the tone's leakage in them (3.5 bins
+    // off and more: -40 dB and less, some 0.04 dB on the total).
+    let turning = DitherBand {
+        exact_lines: false,
+        ..DitherBand::tone(1717.5)
+    };
+    let m = analyser
+        .metrics_with_dither(&p, fs, &settings, Some(turning))
+        .unwrap();
+    let t = m.dither_tone.unwrap();
+    assert_eq!(t.harmonics_put_back, 2);
+    let leaked = m.total_spl_db - squeal_alone;
+    assert!(leaked > 0.01 && leaked < 0.1, "{leaked}");
+    // No squeal: the band stays out, the figures are the noise's. (Unsubtracted, the
+    // tone's leakage just outside the band, 10.5 bins off at -71 dB, would read as a
+    // prominent 29 dB peak here.)
+    let quiet: Vec<f64> = (0..n).map(|i| dither[i] + noise[i]).collect();
+    let m = analyser
+        .metrics_with_dither(&quiet, fs, &settings, Some(DitherBand::tone(1717.5)))
+        .unwrap();
+    let t = m.dither_tone.unwrap();
+    assert!(!m.squeal && t.harmonics_put_back == 0, "{t:?}");
+    assert!(m.peak_spl_db < 30.0, "{}", m.peak_spl_db);
 }

@@ -7,7 +7,6 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 
-use dither_opt::metrics::{DitherBand, DitherTone, ThirdOctaveBand};
 use dither_opt::model::{DesignOutcome, DesignPoint, DesignProblem, Model};
 use dither_opt::optimise::{self, RunOptions, Settings};
 use dither_opt::report::data::{
@@ -412,11 +411,6 @@ pub fn run(args: &Args, quiet: bool, verbose: u8) -> Result<(), CliError> {
             quiet,
         )?;
         data.warnings.extend(louder_than_no_control(&data));
-        data.warnings.extend(tone_bands_holding_squeal(
-            &model,
-            &result,
-            &baseline.outcome,
-        ));
         for w in &model.wheel.warnings {
             data.warnings.push(Warning {
                 kind: WarningKind::Other,
@@ -504,77 +498,6 @@ fn evaluations_csv(result: &optimise::RunResult<DesignOutcome>) -> String {
         );
     }
     s
-}
-
-/// Front designs that still squeal as without control (peak within 2 % of its frequency)
-/// while a left-out dither-tone band (`[radiation] dither_tone = "excluded"`) holds one of
-/// the squeal's harmonics that carry its total: a harmonic whose one-third-octave band,
-/// weighted as the total is, is within 10 dB of the loudest band without control. The band
-/// takes that harmonic out of their levels with the tone, so their total SPL is lower for
-/// where f0 sits, not for what the dither does.
-fn tone_bands_holding_squeal(
-    model: &Model,
-    result: &optimise::RunResult<DesignOutcome>,
-    baseline: &DesignOutcome,
-) -> Vec<Warning> {
-    let radiation = &model.loaded.problem.radiation;
-    let (DitherTone::Excluded, Some(base)) = (radiation.dither_tone, &baseline.metrics) else {
-        return Vec::new();
-    };
-    let squeal = base.peak_frequency_hz;
-    let guard = (base.window.main_lobe_bins() + 1) as f64 * base.frequency_resolution_hz;
-    let weighted = |(f, level): (f64, f64)| level + radiation.weighting.gain_db(f);
-    let loudest = base
-        .thirds
-        .iter()
-        .copied()
-        .map(weighted)
-        .fold(f64::NEG_INFINITY, f64::max);
-    let carries_total = |f: f64| {
-        let nominal = ThirdOctaveBand::containing(f).nominal_hz;
-        base.thirds
-            .iter()
-            .copied()
-            .find(|b| b.0 == nominal)
-            .is_some_and(|b| weighted(b) >= loudest - 10.0)
-    };
-    result
-        .front
-        .iter()
-        .filter_map(|&i| {
-            let e = &result.evaluations[i].1;
-            let point = e.details.design;
-            let entry = model.actuators.get(point.actuator?)?;
-            let metrics = e.details.metrics.as_ref()?;
-            if (metrics.peak_frequency_hz / squeal - 1.0).abs() > 0.02 {
-                return None;
-            }
-            let band = DitherBand {
-                frequency_hz: point.frequency,
-                relative_bandwidth: entry
-                    .actuator
-                    .drive(point.amplitude, point.frequency)
-                    .relative_bandwidth(),
-            };
-            let held: Vec<String> = (2..)
-                .map(|j| (j, j as f64 * squeal))
-                .take_while(|(_, f)| *f <= base.band_hz[1])
-                .filter(|(_, f)| band.covers(*f, guard) && carries_total(*f))
-                .map(|(j, f)| format!("{j} x {squeal:.0} = {f:.0} Hz"))
-                .collect();
-            (!held.is_empty()).then(|| Warning {
-                kind: WarningKind::Other,
-                message: format!(
-                    "{}: its left-out dither-tone band holds the no-control squeal's \
-                     harmonic {}, one that carries the total; it leaves this design's levels \
-                     with the tone, so its total SPL is lower for where f0 sits, not for what \
-                     the dither does",
-                    from_run::design_name(i, e),
-                    held.join(", ")
-                ),
-            })
-        })
-        .collect()
 }
 
 /// A warning for every recommended design that is not quieter than no control in the

@@ -8,6 +8,7 @@
 
 mod growth;
 mod levels;
+mod lines;
 mod spectrum;
 mod thirds;
 mod tone;
@@ -20,6 +21,7 @@ pub use levels::{
     amplitude_to_db, peak, peak_among, power_to_db, prominence_db, rms_to_db, third_octave_levels,
     total_db, Peak, REFERENCE_PRESSURE,
 };
+pub use lines::{subtract_harmonics, FittedLine};
 pub use spectrum::{Spectrum, SpectrumAnalyzer, Window};
 pub use thirds::{bands_in, ThirdOctaveBand};
 pub use tone::{DitherBand, DitherTone, DitherToneFigures, Headline, TONE_HALF_WIDTH_OCTAVES};
@@ -194,9 +196,11 @@ impl AcousticMetrics {
 
     /// The metrics of a spectrum under the dither `dither` (`None` or f0 = 0: no dither, as
     /// [`AcousticMetrics::from_spectrum`]): the tone is told apart as
-    /// [`DitherToneFigures`] describes.
+    /// [`DitherToneFigures`] describes, the squeal's figures coming from `residual` (the
+    /// spectrum of the signal less the dither's fitted lines) where it is given.
     pub fn from_spectrum_with_dither(
         spectrum: &Spectrum,
+        residual: Option<&Spectrum>,
         settings: &MetricsSettings,
         dither: Option<DitherBand>,
     ) -> Result<Self, MetricsError> {
@@ -205,9 +209,16 @@ impl AcousticMetrics {
         else {
             return Ok(metrics);
         };
-        let [low, high] = settings.band_hz;
         let counted = settings.dither_tone == DitherTone::Counted;
-        if let Some(split) = tone::split(spectrum, low, high, dither, counted) {
+        let split = tone::split(
+            spectrum,
+            residual,
+            settings.band_hz,
+            dither,
+            counted,
+            settings.squeal_prominence_db,
+        );
+        if let Some(split) = split {
             let headline = if counted {
                 split.with_tone
             } else {
@@ -237,7 +248,9 @@ impl SpectrumAnalyzer {
         self.metrics_with_dither(signal, sample_rate, settings, None)
     }
 
-    /// The same under the dither `dither` ([`AcousticMetrics::from_spectrum_with_dither`]).
+    /// The same under the dither `dither` ([`AcousticMetrics::from_spectrum_with_dither`]):
+    /// a drive of exact lines has them fitted and subtracted ([`subtract_harmonics`], up to
+    /// the top of the band and the window's main lobe beyond) for the squeal's figures.
     pub fn metrics_with_dither(
         &mut self,
         signal: &[f64],
@@ -246,6 +259,21 @@ impl SpectrumAnalyzer {
         dither: Option<DitherBand>,
     ) -> Result<AcousticMetrics, MetricsError> {
         let spectrum = self.spectrum(signal, sample_rate, settings.window)?;
-        AcousticMetrics::from_spectrum_with_dither(&spectrum, settings, dither)
+        let residual = match dither {
+            Some(d) if d.exact_lines => {
+                let mut rest = signal.to_vec();
+                let reach =
+                    (settings.window.main_lobe_bins() + 1) as f64 * spectrum.frequency_step_hz;
+                subtract_harmonics(
+                    &mut rest,
+                    sample_rate,
+                    d.frequency_hz,
+                    settings.band_hz[1] + reach,
+                );
+                Some(self.spectrum(&rest, sample_rate, settings.window)?)
+            }
+            _ => None,
+        };
+        AcousticMetrics::from_spectrum_with_dither(&spectrum, residual.as_ref(), settings, dither)
     }
 }

@@ -11,11 +11,31 @@
 //! **Which bins are the tone.** Those within ±1/24 octave (±2.9 %) of f0 and of each
 //! harmonic k f0 in the band (of the band k f0 (1 ± w/2) for a random drive of relative
 //! width w, [`DitherBand`]), and at least the window's main lobe + 1 bins either side. The
-//! dither's frequency is exact (the drive is a known function of time), so its bins are
-//! known; what has to be excluded is the leakage. A Hann window's side lobes fall 18 dB per
+//! band is wider than the lines because the run holds, beside them, the free ring of the
+//! wheel modes near f0 that the dither's switch-on sets off: with ζ = 1e-4 it decays over
+//! 1/(ζ ω) = 0.16 s at 10 kHz, and it is neither squeal nor there in service, where the
+//! dither runs on (the case study's rail stack at 10 V / 10 kHz, steady at 0.25 s: (3,5) at
+//! 9836 Hz, 1.6 % below f0, rings at 73.9 dB). A Hann window's side lobes fall 18 dB per
 //! octave of bin distance from −31.5 dB at 2.5 bins (Harris 1978, Proc. IEEE 66(1), Table
-//! I); at 1/24 octave of 10 kHz, 290 Hz or 52 bins at the case study's 5.5 Hz resolution,
-//! the leakage is about −110 dB below the tone, below any squeal level of interest.
+//! I): a tone's leakage further off is small.
+//!
+//! **Exact lines are subtracted first** ([`DitherBand::exact_lines`]: a sine into a
+//! structure that does not change in time, i.e. rail stacks, stack rows, patches frozen at
+//! t = 0). Their frequencies k f0 are known exactly; they are fitted and subtracted from the
+//! signal ([`super::lines`]) and the squeal's figures come from the spectrum of what is left.
+//! What that buys is the next paragraph: bins put back beside a line are then clean of its
+//! leakage (a rail stack's tone at 100 dB leaks about 50 dB into bins 35 Hz off). Patches
+//! turning with the wheel modulate their input at n Omega, lines f0 ± n Omega / 2 pi closer
+//! than the bin spacing, and a random drive fills its band: neither is subtracted.
+//!
+//! **Never at the squeal's expense.** A left-out band can hold a harmonic of the squeal
+//! itself (the case study's 5th, 5 x 350.3 = 1751 Hz, is 35 Hz from f0 = 1716 Hz): leaving it
+//! out would make a design quieter for where f0 sits, not for what the dither does, and a
+//! search finds such holes. So when the figures without the tone still show squeal (its
+//! peak prominent, at f_s), the bins of every multiple m f_s inside a left-out band (its
+//! main lobe + 1 bins either side, as for a line of the dither) are put back: they count,
+//! with whatever of the tone is in them. That errs on the loud side only where the two
+//! cannot be told apart. A quenched design (no squeal left) keeps every band out.
 
 use serde::{Deserialize, Serialize};
 
@@ -76,70 +96,104 @@ pub struct DitherToneFigures {
     pub counted: bool,
     /// Figures over the whole band, tone included.
     pub with_tone: Headline,
-    /// Figures with the tone and its harmonics left out: the squeal's.
+    /// Figures with the tone and its harmonics left out (subtracted, for exact lines): the
+    /// squeal's.
     pub without_tone: Headline,
     /// Prominence of the peak without the tone over its octave neighbourhood, dB: what
-    /// decides whether there is squeal under dither.
+    /// decides whether there is squeal under dither (judged with every band left out).
     pub squeal_prominence_db: f64,
+    /// How many harmonics m f_s of a squeal still sounding fell in left-out bands and had
+    /// their bins put back (module doc).
+    #[serde(default)]
+    pub harmonics_put_back: u32,
 }
 
-/// Where the dither drives the structure: its (centre) frequency f0 and the width of its
-/// band relative to f0 (0 for the sine of Eq 18; a band-limited random drive spreads its
-/// tones over f0 (1 +- relative_bandwidth / 2)).
+/// Where the dither drives the structure: its (centre) frequency f0, the width of its band
+/// relative to f0 (0 for the sine of Eq 18; a band-limited random drive spreads its tones
+/// over f0 (1 +- relative_bandwidth / 2)), and whether its tone is exactly the lines k f0.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DitherBand {
     /// (Centre) frequency f0, Hz.
     pub frequency_hz: f64,
     /// Band width relative to f0, dimensionless.
     pub relative_bandwidth: f64,
+    /// Whether the tone is exactly the lines k f0: a sine into a structure that does not
+    /// change in time. They are then fitted and subtracted before the analysis (module
+    /// doc), so that the bins put back beside them are clean of their leakage.
+    pub exact_lines: bool,
 }
 
 impl DitherBand {
-    /// The sine at `frequency_hz`.
+    /// The sine at `frequency_hz` into a structure that does not change in time.
     pub fn tone(frequency_hz: f64) -> Self {
         Self {
             frequency_hz,
             relative_bandwidth: 0.0,
+            exact_lines: true,
         }
     }
 
-    /// Whether bin `k` belongs to the dither or one of its harmonics: within the band
-    /// k f0 (1 +- relative_bandwidth / 2) widened by 1/24 octave of leakage either side.
-    fn holds(&self, spectrum: &Spectrum, k: usize) -> bool {
-        let guard = (spectrum.window.main_lobe_bins() + 1) as f64 * spectrum.frequency_step_hz;
-        self.covers(spectrum.frequency(k), guard)
+    /// Half-width of the band left out around the harmonic at `centre_hz` (k f0), at least
+    /// `guard_hz` (the window's main lobe and one bin), Hz.
+    fn half_width(&self, centre_hz: f64, guard_hz: f64) -> f64 {
+        let spread = 0.5 * self.relative_bandwidth + (2f64.powf(TONE_HALF_WIDTH_OCTAVES) - 1.0);
+        (centre_hz * spread).max(guard_hz)
     }
 
-    /// Whether the frequency `frequency_hz` falls in the band left out around f0 or one of
-    /// its harmonics, the band being at least `guard_hz` either side (the window's main
-    /// lobe and one bin).
-    pub fn covers(&self, frequency_hz: f64, guard_hz: f64) -> bool {
+    /// The harmonic k (k f0, k >= 1) whose left-out band holds `frequency_hz`, if any; the
+    /// band is at least `guard_hz` either side (the window's main lobe and one bin).
+    pub fn harmonic_holding(&self, frequency_hz: f64, guard_hz: f64) -> Option<u32> {
         let harmonic = (frequency_hz / self.frequency_hz).round().max(1.0);
         let centre = harmonic * self.frequency_hz;
-        let spread = 0.5 * self.relative_bandwidth + (2f64.powf(TONE_HALF_WIDTH_OCTAVES) - 1.0);
-        (frequency_hz - centre).abs() <= (centre * spread).max(guard_hz)
+        ((frequency_hz - centre).abs() <= self.half_width(centre, guard_hz))
+            .then_some(harmonic as u32)
     }
 }
 
-/// The figures of `spectrum` over `[low, high]` Hz with and without the dither `dither`
-/// (f0 > 0). `None` if the band holds no bin of the tone or none outside it.
-pub fn split(
+/// The figures over `[low, high]` Hz of `spectrum` (the signal as heard) with the dither
+/// `dither` (f0 > 0) and, without it, of `residual` (the signal less its fitted lines, for a
+/// drive of exact lines; `None`: `spectrum` with the bands left out). A band left out that
+/// holds a harmonic of a squeal still sounding (prominence of at least `squeal_margin_db`)
+/// has that harmonic's bins put back (module doc). `None` if the band holds no bin of the tone or none outside it.
+pub(crate) fn split(
     spectrum: &Spectrum,
-    low: f64,
-    high: f64,
+    residual: Option<&Spectrum>,
+    [low, high]: [f64; 2],
     dither: DitherBand,
     counted: bool,
+    squeal_margin_db: f64,
 ) -> Option<DitherToneFigures> {
+    let guard = (spectrum.window.main_lobe_bins() + 1) as f64 * spectrum.frequency_step_hz;
     let band = spectrum.bins_in(low, high);
-    let outside = || band.clone().filter(|&k| !dither.holds(spectrum, k));
+    let holding = |s: &Spectrum, k: usize| dither.harmonic_holding(s.frequency(k), guard);
     let all = peak_among(spectrum, band.clone())?;
-    let rest = peak_among(spectrum, outside())?;
     let tone = peak_among(
         spectrum,
-        band.clone().filter(|&k| dither.holds(spectrum, k)),
+        band.clone().filter(|&k| holding(spectrum, k).is_some()),
     )?;
+    let squeal_spectrum = residual.unwrap_or(spectrum);
+    let left_out = |put_back: &[f64], k: usize| {
+        let f = squeal_spectrum.frequency(k);
+        holding(squeal_spectrum, k).is_some() && !put_back.iter().any(|h| (f - h).abs() <= guard)
+    };
+    let outside = |put_back: &[f64]| {
+        let put_back = put_back.to_vec();
+        band.clone().filter(move |&k| !left_out(&put_back, k))
+    };
+    let first = peak_among(squeal_spectrum, outside(&[]))?;
+    let prominence = prominence_db(squeal_spectrum, first.bin);
+    let put_back: Vec<f64> = if prominence >= squeal_margin_db {
+        (1..)
+            .map(|m| f64::from(m) * first.frequency_hz)
+            .take_while(|&f| f <= high)
+            .filter(|&f| dither.harmonic_holding(f, guard).is_some())
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let rest = peak_among(squeal_spectrum, outside(&put_back))?;
     let total =
-        |bins: &mut dyn Iterator<Item = usize>, w| power_to_db(spectrum.band_power(bins, w));
+        |s: &Spectrum, bins: &mut dyn Iterator<Item = usize>, w| power_to_db(s.band_power(bins, w));
     Some(DitherToneFigures {
         frequency_hz: dither.frequency_hz,
         tone_spl_db: tone.level_db,
@@ -148,16 +202,17 @@ pub fn split(
         with_tone: Headline {
             peak_spl_db: all.level_db,
             peak_frequency_hz: all.frequency_hz,
-            total_spl_db: total(&mut band.clone(), Weighting::Z),
-            total_spl_dba: total(&mut band.clone(), Weighting::A),
+            total_spl_db: total(spectrum, &mut band.clone(), Weighting::Z),
+            total_spl_dba: total(spectrum, &mut band.clone(), Weighting::A),
         },
         without_tone: Headline {
             peak_spl_db: rest.level_db,
             peak_frequency_hz: rest.frequency_hz,
-            total_spl_db: total(&mut outside(), Weighting::Z),
-            total_spl_dba: total(&mut outside(), Weighting::A),
+            total_spl_db: total(squeal_spectrum, &mut outside(&put_back), Weighting::Z),
+            total_spl_dba: total(squeal_spectrum, &mut outside(&put_back), Weighting::A),
         },
-        squeal_prominence_db: prominence_db(spectrum, rest.bin),
+        squeal_prominence_db: prominence,
+        harmonics_put_back: put_back.len() as u32,
     })
 }
 
@@ -166,17 +221,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_band_covers_f0_and_its_harmonics_within_a_24th_of_an_octave() {
-        // 2^(1/24) - 1 = 2.93 %: the case study's squeal harmonic at 1747 Hz is in the band
-        // of f0 = 1716 Hz (1.8 % away) and of its harmonic 2 f0 = 3432 Hz only near 3494 Hz.
+    fn the_band_is_a_24th_of_an_octave_around_each_harmonic() {
+        // 2^(1/24) - 1 = 2.93 %. The case study's squeal harmonic at 1747 Hz is in the band of f0 = 1716 Hz (1.8 %
+        // away) and of its harmonic 2 f0 = 3432 Hz only near 3494 Hz.
         let sine = DitherBand::tone(1716.0);
-        assert!(sine.covers(1747.0, 16.6));
-        assert!(sine.covers(1716.0 * 1.029, 16.6));
-        assert!(!sine.covers(1716.0 * 1.030, 16.6));
-        assert!(sine.covers(3494.0, 16.6));
-        assert!(!sine.covers(1000.0, 16.6));
+        assert_eq!(sine.harmonic_holding(1747.0, 16.6), Some(1));
+        assert_eq!(sine.harmonic_holding(1716.0 * 1.029, 16.6), Some(1));
+        assert_eq!(sine.harmonic_holding(1716.0 * 1.030, 16.6), None);
+        assert_eq!(sine.harmonic_holding(3494.0, 16.6), Some(2));
+        assert_eq!(sine.harmonic_holding(1000.0, 16.6), None);
         // Below 1/24 octave the guard decides: 16.6 Hz is 3 bins of 5.5 Hz at 100 Hz.
         let low = DitherBand::tone(100.0);
-        assert!(low.covers(116.0, 16.6) && !low.covers(117.0, 16.6));
+        assert!(low.harmonic_holding(116.0, 16.6).is_some());
+        assert!(low.harmonic_holding(117.0, 16.6).is_none());
     }
 }

@@ -245,6 +245,25 @@ impl Model {
         (system, row_drive)
     }
 
+    /// Where the design's dither drives the structure, for telling its tone apart from the
+    /// squeal ([`DitherBand`]); `None` without control or at zero amplitude. A sine is exact
+    /// lines unless the patches turn with the wheel, which modulates their input at n Omega.
+    pub fn dither_band(&self, design: &DesignPoint) -> Option<DitherBand> {
+        let entry = design.actuator.and_then(|i| self.actuators.get(i))?;
+        if design.amplitude <= 0.0 {
+            return None;
+        }
+        let relative_bandwidth = entry
+            .actuator
+            .drive(design.amplitude, design.frequency)
+            .relative_bandwidth();
+        Some(DitherBand {
+            frequency_hz: design.frequency,
+            relative_bandwidth,
+            exact_lines: relative_bandwidth == 0.0 && self.patch_rotation(design).is_none(),
+        })
+    }
+
     /// Runs a design and returns the raw run, the pressure at the receiver over the analysis
     /// window (Pa, at the integrator's rate; empty if the run was not physical) and the
     /// outcome.
@@ -288,15 +307,7 @@ impl Model {
                 // Analyse only what has arrived at the receiver.
                 let first = radiator.first_arrival_sample().min(p.len());
                 let mut analyzer = SpectrumAnalyzer::new();
-                let dither = model
-                    .filter(|_| design.amplitude > 0.0)
-                    .map(|a| DitherBand {
-                        frequency_hz: design.frequency,
-                        relative_bandwidth: a
-                            .actuator
-                            .drive(design.amplitude, design.frequency)
-                            .relative_bandwidth(),
-                    });
+                let dither = self.dither_band(design);
                 metrics = analyzer
                     .metrics_with_dither(&p[first..], out.sample_rate, &self.metrics, dither)
                     .ok();

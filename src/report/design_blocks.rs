@@ -72,10 +72,17 @@ pub(super) fn design_blocks(data: &ReportData, d: &DesignSummary, out: &mut Vec<
         } else {
             &t.with_tone
         };
+        let put_back = match t.harmonics_put_back {
+            0 => String::new(),
+            k => format!(
+                "; the bins of {k} squeal harmonic{} inside its bands count, tone and all",
+                if k == 1 { "" } else { "s" }
+            ),
+        };
         rows.push(vec![
             "dither tone".to_string(),
             format!(
-                "f0 = {}: loudest {} at {} ({now})",
+                "f0 = {}: loudest {} at {} ({now}{put_back})",
                 with_unit(t.frequency_hz, "Hz"),
                 fmt_db(t.tone_spl_db),
                 with_unit(t.tone_peak_frequency_hz, "Hz")
