@@ -104,3 +104,37 @@ fn the_papers_rail_dither_quenches_the_squeal_band() {
         "squeal band {before:.1} dB -> {after:.1} dB under the paper's rail dither"
     );
 }
+
+/// The global start aims at the coupled system's narrow valleys (src/model/seeds.rs): for
+/// the turning patches, the patched wheel's coupled (4,0) mode, unstable at 1791.53 Hz, is
+/// driven through the n = 2 sideband, so a seed lies at 1791.53 - 2 Omega / 2 pi = 1782.9 Hz
+/// (Omega = V / r0 = 12.5 / 0.46 rad/s). The patches quench the squeal there at the seed's
+/// high amplitude (0.75 of the log range, 53.2 V): a known optimum of the shipped problem,
+/// peak below 30 dB against the baseline's 60.5 dB, within 3 Hz of where 3 Hz off gives
+/// nothing (1780 and 1786 Hz squeal at 60.5 dB).
+#[test]
+fn a_patch_seed_lands_in_the_sideband_valley_of_the_unstable_4_0_mode() {
+    use dither_opt::model::{resonance_frequencies, SEED_AMPLITUDE_FRACTIONS};
+    let model = &*MODEL;
+    let (patches, _) = model.actuator("wheel-patches").expect("patches");
+    let seeds = resonance_frequencies(model, patches, [1000.0, 20_000.0], 8);
+    let sideband = 2.0 * (12.5 / 0.46) / std::f64::consts::TAU;
+    let seed = seeds
+        .iter()
+        .copied()
+        .find(|f| (f + sideband - 1791.5).abs() < 0.1)
+        .unwrap_or_else(|| panic!("no seed at the (4,0) sideband among {seeds:?}"));
+    let [low, high] = model.loaded.problem.design.amplitude_range("wheel-patches");
+    let amplitude = low * (high / low).powf(SEED_AMPLITUDE_FRACTIONS[2]);
+    let outcome = model.evaluate(&DesignPoint {
+        actuator: Some(patches),
+        amplitude,
+        frequency: seed,
+    });
+    assert!(outcome.state.is_physical(), "{}", outcome.state.describe());
+    let peak = outcome.metrics.expect("metrics").peak_spl_db;
+    assert!(
+        peak < 30.0,
+        "{amplitude:.1} V at {seed:.2} Hz: peak {peak:.1} dB"
+    );
+}

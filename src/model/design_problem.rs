@@ -7,8 +7,11 @@
 //! so a feasible robust design keeps every limit at every condition, and a design that does
 //! not run physically at one condition fails.
 
+use std::sync::OnceLock;
+
 use rayon::prelude::*;
 
+use super::seeds::resonance_frequencies;
 use super::{ConditionFigures, DesignOutcome, DesignPoint, Model, ModelError, RobustFigures};
 use crate::actuator::limits;
 use crate::metrics::Weighting;
@@ -25,6 +28,35 @@ pub const CONSTRAINTS: [&str; 5] = [
     "field_opposite_poling",
 ];
 
+/// Seed frequencies per catalogue entry of the global start ([`resonance_frequencies`]).
+pub const SEED_FREQUENCIES: usize = 8;
+
+/// Fractions of the amplitude range, on a log scale, at which each seed frequency is tried:
+/// the valleys' depth in V0 is not known beforehand (the case study's rail stack quenches at
+/// 2 V, its patches from about 40 V), so a seed is tried low, mid and high.
+pub const SEED_AMPLITUDE_FRACTIONS: [f64; 3] = [0.25, 0.5, 0.75];
+
+/// The seed points (V0, f0) of a category with amplitude range `amplitude` (V): each seed
+/// frequency at the amplitudes of [`SEED_AMPLITUDE_FRACTIONS`].
+fn seed_points(amplitude: [f64; 2], frequencies: &[f64]) -> Vec<Vec<f64>> {
+    let [low, high] = amplitude;
+    let at = |fraction: f64| {
+        if low > 0.0 {
+            low * (high / low).powf(fraction)
+        } else {
+            low + fraction * (high - low)
+        }
+    };
+    frequencies
+        .iter()
+        .flat_map(|&f| {
+            SEED_AMPLITUDE_FRACTIONS
+                .iter()
+                .map(move |&q| vec![at(q), f])
+        })
+        .collect()
+}
+
 /// The design problem of a model.
 #[derive(Debug)]
 pub struct DesignProblem<'a> {
@@ -34,6 +66,9 @@ pub struct DesignProblem<'a> {
     /// The robust conditions beyond the nominal (name, model), in problem order; empty when
     /// the design is for the nominal condition only.
     conditions: Vec<(String, Model)>,
+    /// Seed frequencies per entry (Hz, [`resonance_frequencies`]), found once: an
+    /// eigen-analysis of the coupled system per entry.
+    seed_frequencies: OnceLock<Vec<Vec<f64>>>,
 }
 
 impl<'a> DesignProblem<'a> {
@@ -51,6 +86,7 @@ impl<'a> DesignProblem<'a> {
             model,
             entries,
             conditions: Vec::new(),
+            seed_frequencies: OnceLock::new(),
         }
     }
 
@@ -228,9 +264,16 @@ impl Evaluator for DesignProblem<'_> {
 
     fn categories(&self) -> Vec<Category> {
         let d = &self.model.loaded.problem.design;
+        let seeds = self.seed_frequencies.get_or_init(|| {
+            self.entries
+                .iter()
+                .map(|&i| resonance_frequencies(self.model, i, d.frequency_hz, SEED_FREQUENCIES))
+                .collect()
+        });
         self.entries
             .iter()
-            .map(|&i| {
+            .enumerate()
+            .map(|(c, &i)| {
                 let a = &self.model.actuators[i];
                 let bias = a.actuator.bias();
                 // The exactly linear voltage rows over (bias, V0) become rows over (V0, f0)
@@ -252,20 +295,7 @@ impl Evaluator for DesignProblem<'_> {
                     ],
                 );
                 category.linear_constraints = linear;
-                // Narrow valleys at the structure's resonances: seed the dither frequency with
-                // the wheel's natural frequencies in the band (at mid amplitude).
-                let mid = 0.5 * (amplitude[0] + amplitude[1]);
-                category.seed_points = a
-                    .wheel
-                    .modes
-                    .iter()
-                    // A sin partner repeats its cos member's frequency.
-                    .filter(|m| m.member == crate::wheel::PairMember::Cos)
-                    .map(|m| m.natural_frequency)
-                    .filter(|f| (d.frequency_hz[0]..=d.frequency_hz[1]).contains(f))
-                    .take(8)
-                    .map(|f| vec![mid, f])
-                    .collect();
+                category.seed_points = seed_points(amplitude, &seeds[c]);
                 category
             })
             .collect()

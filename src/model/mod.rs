@@ -16,13 +16,15 @@
 mod coupling;
 mod design_problem;
 mod evaluate;
+mod seeds;
 mod vary;
 
 pub use coupling::{track_oscillators, wheel_oscillators};
-pub use design_problem::{DesignProblem, CONSTRAINTS};
+pub use design_problem::{DesignProblem, CONSTRAINTS, SEED_AMPLITUDE_FRACTIONS, SEED_FREQUENCIES};
 pub use evaluate::{
     steady_figures, ConditionFigures, DesignOutcome, DesignPoint, RobustFigures, SteadyFigures,
 };
+pub use seeds::{resonance_frequencies, CONTACT_SHARE};
 pub use vary::Variation;
 
 use crate::actuator::{Actuator, ActuatorError};
