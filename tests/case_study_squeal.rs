@@ -108,8 +108,8 @@ fn the_papers_rail_dither_quenches_the_squeal_band() {
 /// The global start aims at the coupled system's narrow valleys (src/model/seeds.rs): for
 /// the turning patches, the patched wheel's coupled (4,0) mode, unstable at 1791.53 Hz, is
 /// driven through the n = 2 sideband, so a seed lies at 1791.53 - 2 Omega / 2 pi = 1782.9 Hz
-/// (Omega = V / r0 = 12.5 / 0.46 rad/s). The patches quench the squeal there at the seed's
-/// high amplitude (0.75 of the log range, 53.2 V): a known optimum of the shipped problem,
+/// (Omega = V / r0 = 12.5 / 0.46 rad/s). The patches quench the squeal there at a seed
+/// amplitude (0.75 of the log range, 53.2 V): a known optimum of the shipped problem,
 /// peak below 30 dB against the baseline's 60.5 dB, within 3 Hz of where 3 Hz off gives
 /// nothing (1780 and 1786 Hz squeal at 60.5 dB).
 #[test]
@@ -125,7 +125,7 @@ fn a_patch_seed_lands_in_the_sideband_valley_of_the_unstable_4_0_mode() {
         .find(|f| (f + sideband - 1791.5).abs() < 0.1)
         .unwrap_or_else(|| panic!("no seed at the (4,0) sideband among {seeds:?}"));
     let [low, high] = model.loaded.problem.design.amplitude_range("wheel-patches");
-    let amplitude = low * (high / low).powf(SEED_AMPLITUDE_FRACTIONS[2]);
+    let amplitude = low * (high / low).powf(SEED_AMPLITUDE_FRACTIONS[5]);
     let outcome = model.evaluate(&DesignPoint {
         actuator: Some(patches),
         amplitude,

@@ -1,11 +1,13 @@
 //! The optimiser's front at an objective resolution (epsilon-box dominance, Laumanns,
-//! Thiele, Deb & Zitzler 2002, Theorem 1): on BNH (Deb 2001 Sec 14.1.1, front from (0, 50)
-//! to (136, 4)) with boxes of 5 units, the reported front is an epsilon-approximation of
-//! every feasible evaluation: each is within one box width of a reported point in both
-//! objectives, no reported point dominates another, and there is at most one point per
-//! box. Its size is bounded both ways: mutually non-dominated boxes have distinct f2 box
-//! numbers, at most 50/5 + 1 = 11 on this front; and a point covers at most two box widths
-//! of the front's f2 extent (46), so at least 5 are needed.
+//! Thiele, Deb & Zitzler 2002, Theorem 1, with the box-edge pass of
+//! `src/pareto/resolution.rs`): on BNH (Deb 2001 Sec 14.1.1, front from (0, 50) to
+//! (136, 4)) with boxes of 5 units, the reported front approximates every feasible
+//! evaluation: each is within two box widths of a reported point in both objectives (one
+//! for the box front, one more for the box-edge pass), no reported point dominates another,
+//! and there is at most one point per box. Its size is bounded both ways: mutually
+//! non-dominated boxes have distinct f2 box numbers, at most 50/5 + 1 = 11 on this front;
+//! and a point covers at most four box widths of the front's f2 extent (46), so at least 3
+//! are needed.
 
 use dither_opt::optimise::test_problems::{self, AnalyticProblem};
 use dither_opt::optimise::{
@@ -49,7 +51,7 @@ fn the_front_at_a_resolution_approximates_every_feasible_evaluation() {
     let objectives = |i: &usize| coarse.evaluations[*i].1.objectives.clone();
     let front: Vec<Vec<f64>> = coarse.front.iter().map(objectives).collect();
     assert!(
-        (5..=11).contains(&front.len()),
+        (3..=11).contains(&front.len()),
         "{} front points",
         front.len()
     );
@@ -61,10 +63,11 @@ fn the_front_at_a_resolution_approximates_every_feasible_evaluation() {
     );
     for (design, e) in coarse.evaluations.iter().filter(|(_, e)| e.is_feasible()) {
         assert!(
-            front
+            front.iter().any(|q| q
                 .iter()
-                .any(|q| q.iter().zip(&e.objectives).all(|(a, b)| *a <= b + BOX)),
-            "{:?} at {:?} is not within a box of the front",
+                .zip(&e.objectives)
+                .all(|(a, b)| *a <= b + 2.0 * BOX)),
+            "{:?} at {:?} is not within two boxes of the front",
             e.objectives,
             design.x
         );

@@ -1,6 +1,7 @@
 //! The built-in axisymmetric solver against Kirchhoff-plate theory: annular plates clamped at
 //! the inner edge and free at the outer edge, and the free circular plate.
 
+#[path = "wheel_common/mod.rs"]
 mod wheel_common;
 
 use dither_opt::wheel::fe::{FeWheel, HubBoundary, Material, Mesh, Rect};

@@ -32,8 +32,8 @@
 //! itself (the case study's 5th, 5 x 350.3 = 1751 Hz, is 35 Hz from f0 = 1716 Hz): leaving it
 //! out would make a design quieter for where f0 sits, not for what the dither does, and a
 //! search finds such holes. So when the figures without the tone still show squeal (its
-//! peak prominent, at f_s), the bins of every multiple m f_s inside a left-out band (its
-//! main lobe + 1 bins either side, as for a line of the dither) are put back: they count,
+//! peak prominent, at f_s), the bins of every multiple m f_s whose main lobe + 1 bins
+//! either side reach into a left-out band are put back: they count,
 //! with whatever of the tone is in them. That errs on the loud side only where the two
 //! cannot be told apart. A quenched design (no squeal left) keeps every band out.
 
@@ -148,6 +148,15 @@ impl DitherBand {
         ((frequency_hz - centre).abs() <= self.half_width(centre, guard_hz))
             .then_some(harmonic as u32)
     }
+
+    /// Whether a line at `frequency_hz` has bins in a left-out band: its main lobe and one
+    /// bin (`guard_hz`) either side reach into it. A squeal harmonic just outside a band's
+    /// edge still loses part of its lobe to it.
+    fn reaches(&self, frequency_hz: f64, guard_hz: f64) -> bool {
+        let harmonic = (frequency_hz / self.frequency_hz).round().max(1.0);
+        let centre = harmonic * self.frequency_hz;
+        (frequency_hz - centre).abs() <= self.half_width(centre, guard_hz) + guard_hz
+    }
 }
 
 /// The figures over `[low, high]` Hz of `spectrum` (the signal as heard) with the dither
@@ -186,7 +195,7 @@ pub(crate) fn split(
         (1..)
             .map(|m| f64::from(m) * first.frequency_hz)
             .take_while(|&f| f <= high)
-            .filter(|&f| dither.harmonic_holding(f, guard).is_some())
+            .filter(|&f| dither.reaches(f, guard))
             .collect()
     } else {
         Vec::new()
@@ -234,5 +243,15 @@ mod tests {
         let low = DitherBand::tone(100.0);
         assert!(low.harmonic_holding(116.0, 16.6).is_some());
         assert!(low.harmonic_holding(117.0, 16.6).is_none());
+    }
+
+    #[test]
+    fn a_line_just_outside_a_band_reaches_into_it_with_its_lobe() {
+        // The case study's patches at f0 = 1800.18 Hz leave out 1747.4 - 1852.9 Hz; the
+        // patched wheel's 5th squeal harmonic at 1747.0 Hz is 0.4 Hz below, its lobe inside.
+        let sine = DitherBand::tone(1800.18);
+        assert_eq!(sine.harmonic_holding(1747.0, 16.6), None);
+        assert!(sine.reaches(1747.0, 16.6));
+        assert!(!sine.reaches(1747.4 - 16.7, 16.6));
     }
 }

@@ -31,10 +31,14 @@ pub const CONSTRAINTS: [&str; 5] = [
 /// Seed frequencies per catalogue entry of the global start ([`resonance_frequencies`]).
 pub const SEED_FREQUENCIES: usize = 8;
 
-/// Fractions of the amplitude range, on a log scale, at which each seed frequency is tried:
-/// the valleys' depth in V0 is not known beforehand (the case study's rail stack quenches at
-/// 2 V, its patches from about 40 V), so a seed is tried low, mid and high.
-pub const SEED_AMPLITUDE_FRACTIONS: [f64; 3] = [0.25, 0.5, 0.75];
+/// Fractions of the amplitude range, on a log scale, at which each seed frequency is tried
+/// (k/8, k = 1..7: for the case study's patches 1.9 to 103 V, a factor 1.9 apart). A valley
+/// a few hertz wide in f0 is broad in V0, and along V0 its levels trade against the effort
+/// (the case study's patches at 1782.9 Hz: 23.6 dB at 26 V, 17.6 dB at 41 V, 13.6 dB at
+/// 53 V, 12.2 dB at 75 V); the trust region cannot walk along it, its steps in f0 being no
+/// finer than `min_radius` of the range (95 Hz there). So the start tries each seed
+/// frequency along V0.
+pub const SEED_AMPLITUDE_FRACTIONS: [f64; 7] = [0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875];
 
 /// The seed points (V0, f0) of a category with amplitude range `amplitude` (V): each seed
 /// frequency at the amplitudes of [`SEED_AMPLITUDE_FRACTIONS`].

@@ -11,6 +11,15 @@
 //! out is then within one resolution of a kept one in every objective (the paper's
 //! epsilon-approximation property): `kept_i <= left_out_i + resolution_i` on the scale of
 //! the resolution.
+//!
+//! **Box edges.** Boxes sit on a grid, so two designs 0.04 dB apart can fall either side of
+//! a grid line and each keep a place the other does not dominate only by the grid: the case
+//! study's patches at 14.1 V / 1783 Hz (peak 60.477 dB, total 56.5 dB) against 3.8 V /
+//! 1757 Hz (60.507 dB, 55.9 dB, a tenth of the effort). So a kept design also goes when
+//! another kept one is decisively better: no worse than it by more than one resolution in
+//! any objective and better by more than one in some (by any amount where the objective is
+//! exact), the better one being itself decisively beaten by none. Every design left out is
+//! then within two resolutions of a kept one.
 
 use serde::{Deserialize, Serialize};
 
@@ -105,6 +114,29 @@ pub fn resolved_front(points: &[Vec<f64>], resolutions: &[Resolution]) -> Vec<us
                 .unwrap_or(k)
         })
         .collect();
+    // Box edges (module doc): no worse beyond one resolution anywhere (by nothing where
+    // exact), better beyond one somewhere.
+    let slack: Vec<f64> = (0..resolutions.len().max(points.first().map_or(0, Vec::len)))
+        .map(|i| {
+            if resolution(i).width().is_some() {
+                1.0
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let decisively = |a: usize, b: usize| {
+        let pairs = || scaled[a].iter().zip(&scaled[b]).zip(&slack);
+        a != b
+            && pairs().all(|(((sa, _), (sb, _)), e)| sa <= &(sb + e))
+            && pairs().any(|(((sa, _), (sb, _)), e)| sa < &(sb - e))
+    };
+    let unbeaten: Vec<usize> = front
+        .iter()
+        .copied()
+        .filter(|&b| !front.iter().any(|&a| decisively(a, b)))
+        .collect();
+    front.retain(|&b| !unbeaten.iter().any(|&a| decisively(a, b)));
     front.sort_unstable();
     front
 }
@@ -153,8 +185,8 @@ mod tests {
         assert_eq!(resolved_front(&reversed, &eps), vec![1]);
     }
 
-    /// Laumanns et al. (2002), Theorem 1: every point is within one resolution of a kept
-    /// one in every objective.
+    /// Laumanns et al. (2002), Theorem 1: every point is within one resolution of the box
+    /// front in every objective; the box-edge pass (module doc) adds at most one more.
     #[test]
     fn every_point_is_within_one_resolution_of_the_front() {
         use rand::{Rng, SeedableRng};
@@ -178,16 +210,33 @@ mod tests {
                 front.len(),
                 exact.len()
             );
+            // Within one of the box front, and two of what is kept once box edges go.
             for p in &pts {
                 assert!(front
                     .iter()
-                    .any(|k| pts[*k].iter().zip(p).all(|(q, v)| *q <= v + 0.03)));
+                    .any(|k| pts[*k].iter().zip(p).all(|(q, v)| *q <= v + 2.0 * 0.03)));
             }
             // No kept point dominates another.
             for a in &front {
                 assert!(!front.iter().any(|b| dominates(&pts[*b], &pts[*a])));
             }
         }
+    }
+
+    #[test]
+    fn a_grid_line_between_two_designs_does_not_keep_the_worse() {
+        // The case study's patch designs (module doc): peak, total, effort (VA).
+        let pts = vec![vec![60.477, 56.5, 0.0269], vec![60.507, 55.9, 0.00188]];
+        let eps = [
+            Resolution::Absolute(0.1),
+            Resolution::Absolute(0.1),
+            Resolution::Decibel(0.1),
+        ];
+        assert_eq!(non_dominated(&pts), vec![0, 1]);
+        assert_eq!(resolved_front(&pts, &eps), vec![1]);
+        // A real trade-off (0.3 dB better peak) keeps both.
+        let pts = vec![vec![60.2, 56.5, 0.0269], vec![60.507, 55.9, 0.00188]];
+        assert_eq!(resolved_front(&pts, &eps), vec![0, 1]);
     }
 
     #[test]

@@ -1,0 +1,37 @@
+//! The integration tests, one module per file of `tests/`, built into one test binary.
+//!
+//! One binary instead of one per file: each integration-test crate links the whole library
+//! and its dependencies again, and with 33 of them the links were about half of a cold
+//! `cargo test --release` (`autotests = false` in `Cargo.toml`). The files are unchanged
+//! otherwise; `cargo test --release <module>::` runs one of them.
+
+mod actuator;
+mod case_study_regression;
+mod case_study_squeal;
+mod contact;
+mod effort_objective;
+mod metrics;
+mod optimiser_fronts;
+mod optimiser_resolution;
+mod optimiser_run;
+mod patch_rotation;
+mod problem_errors;
+mod radiation;
+mod report;
+mod robust_design;
+mod run_outputs;
+mod sensitivity;
+mod sim_convergence;
+mod sim_reference;
+mod stack_row;
+mod track_case_study;
+mod track_fit;
+mod track_problem;
+mod track_receptance_file;
+mod track_winkler;
+mod wheel_case_study;
+mod wheel_cli;
+mod wheel_input;
+mod wheel_plate;
+mod wheel_ring;
+mod wheel_round_trip;
