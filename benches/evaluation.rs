@@ -1,7 +1,8 @@
 //! One case-study evaluation (simulation plus metrics) on one thread, and a profile of it
 //! split into the stages of `Model::run`: integration (`sim::simulate`, with the contact
 //! solve fused in it), radiation (`Radiator::pressure`, the Rayleigh sum as a modal FIR) and
-//! spectra/metrics (`SpectrumAnalyzer::metrics`).
+//! spectra/metrics (`SpectrumAnalyzer::metrics_with_dither`, the dither's exact lines
+//! fitted and subtracted for a sine drive), and the line fit alone at 1 and 10 kHz.
 //!
 //! `cargo bench --bench evaluation`. The model is built once, outside every timing. The
 //! profile times each stage by calling its public function on the previous stage's output,
@@ -17,7 +18,7 @@ use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion};
 use dither_opt::contact::FrictionLaw;
-use dither_opt::metrics::SpectrumAnalyzer;
+use dither_opt::metrics::{subtract_harmonics, SpectrumAnalyzer};
 use dither_opt::model::{steady_figures, DesignPoint, Model};
 use dither_opt::problem::LoadedProblem;
 use dither_opt::sim::{simulate, CoupledSystem, SimOutput, SimSettings};
@@ -409,6 +410,35 @@ fn evaluations(c: &mut Criterion, model: &Model) {
     group.finish();
 }
 
+/// The dither's exact lines fitted and subtracted (`metrics::subtract_harmonics`) over the
+/// case study's analysis window, at the lowest f0 of its range (1 kHz: 20 lines up to
+/// 20 kHz, the most work) and at 10 kHz (2 lines), against one spectrum of the same signal.
+fn line_fit(c: &mut Criterion, model: &Model) {
+    let fs = model.settings.sample_rate;
+    let n = (model.settings.analysis_window * fs).round() as usize;
+    let signal: Vec<f64> = (0..n)
+        .map(|i| (std::f64::consts::TAU * 1000.0 * i as f64 / fs).sin() + 1e-3 * (i as f64).sin())
+        .collect();
+    let top = model.metrics.band_hz[1];
+    let mut group = c.benchmark_group("dither_line_fit");
+    group.sample_size(10);
+    group.measurement_time(Duration::from_secs(3));
+    group.warm_up_time(Duration::from_millis(300));
+    for f0 in [1000.0, 10_000.0] {
+        group.bench_with_input(BenchmarkId::new("subtract_harmonics", f0), &f0, |b, &f0| {
+            b.iter(|| {
+                let mut rest = signal.clone();
+                black_box(subtract_harmonics(&mut rest, fs, f0, top))
+            })
+        });
+    }
+    let mut analyser = SpectrumAnalyzer::new();
+    group.bench_function("one spectrum", |b| {
+        b.iter(|| black_box(analyser.spectrum(&signal, fs, model.metrics.window)))
+    });
+    group.finish();
+}
+
 fn main() {
     let pool = match rayon::ThreadPoolBuilder::new().num_threads(1).build() {
         Ok(p) => p,
@@ -443,6 +473,7 @@ fn main() {
         recording_layout(model.wheel.modes.len(), window.max(1), steps);
         let mut c = Criterion::default().configure_from_args();
         evaluations(&mut c, &model);
+        line_fit(&mut c, &model);
         c.final_summary();
     });
 }

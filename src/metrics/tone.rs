@@ -33,9 +33,9 @@
 //! out would make a design quieter for where f0 sits, not for what the dither does, and a
 //! search finds such holes. So when the figures without the tone still show squeal (its
 //! peak prominent, at f_s), the bins of every multiple m f_s whose main lobe + 1 bins
-//! either side reach into a left-out band are put back: they count,
-//! with whatever of the tone is in them. That errs on the loud side only where the two
-//! cannot be told apart. A quenched design (no squeal left) keeps every band out.
+//! either side reach into a left-out band are put back: they count, with whatever of the
+//! tone is in them. That errs on the loud side only where the two cannot be told apart. A
+//! quenched design (no squeal left) keeps every band out.
 
 use serde::{Deserialize, Serialize};
 
@@ -163,7 +163,8 @@ impl DitherBand {
 /// `dither` (f0 > 0) and, without it, of `residual` (the signal less its fitted lines, for a
 /// drive of exact lines; `None`: `spectrum` with the bands left out). A band left out that
 /// holds a harmonic of a squeal still sounding (prominence of at least `squeal_margin_db`)
-/// has that harmonic's bins put back (module doc). `None` if the band holds no bin of the tone or none outside it.
+/// has that harmonic's bins put back (module doc). `None` if the band holds no bin of the
+/// tone or none outside it.
 pub(crate) fn split(
     spectrum: &Spectrum,
     residual: Option<&Spectrum>,
@@ -231,8 +232,8 @@ mod tests {
 
     #[test]
     fn the_band_is_a_24th_of_an_octave_around_each_harmonic() {
-        // 2^(1/24) - 1 = 2.93 %. The case study's squeal harmonic at 1747 Hz is in the band of f0 = 1716 Hz (1.8 %
-        // away) and of its harmonic 2 f0 = 3432 Hz only near 3494 Hz.
+        // 2^(1/24) - 1 = 2.93 %. The case study's squeal harmonic at 1747 Hz is in the band
+        // of f0 = 1716 Hz (1.8 % away) and of its harmonic 2 f0 = 3432 Hz only near 3494 Hz.
         let sine = DitherBand::tone(1716.0);
         assert_eq!(sine.harmonic_holding(1747.0, 16.6), Some(1));
         assert_eq!(sine.harmonic_holding(1716.0 * 1.029, 16.6), Some(1));
