@@ -443,7 +443,8 @@ fn a_squeal_harmonic_beside_the_dither_counts() {
     let mut analyser = SpectrumAnalyzer::new();
     let squeal_alone = rms_to_db((0.2f64.powi(2) + 0.1f64.powi(2)).sqrt());
     // Exact lines: subtracted; the fifth harmonic counts, the tone does not. The bands of
-    // 1715 Hz (+-50 Hz) and 2 x 1715 Hz (+-100 Hz) hold 5 x and 10 x 350 Hz: two put back.
+    // 1717.5 Hz (+-50 Hz) and 2 x 1717.5 Hz (+-100 Hz) hold 5 x and 10 x 350 Hz: two put
+    // back.
     let sine = analyser
         .metrics_with_dither(&p, fs, &settings, Some(DitherBand::tone(1717.5)))
         .unwrap();

@@ -31,6 +31,8 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix4, Vector4};
 
+use super::Window;
+
 /// Samples between exact resets of the phasor recurrence (it loses about two ulps a step).
 const RESYNC_SAMPLES: usize = 1024;
 
@@ -58,10 +60,7 @@ pub fn subtract_harmonics(
         return Vec::new();
     }
     let nyquist = 0.5 * sample_rate;
-    let step = 2.0 * PI / n as f64;
-    let weights: Vec<f64> = (0..n)
-        .map(|i| 0.5 - 0.5 * (step * i as f64).cos())
-        .collect();
+    let weights = Window::Hann.coefficients(n);
     let drift: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) / n as f64 - 0.5).collect();
     let mut lines = Vec::new();
     let mut basis = vec![[0.0; 4]; n];
@@ -92,11 +91,7 @@ pub fn subtract_harmonics(
                 }
             }
         }
-        for a in 0..4 {
-            for b in 0..a {
-                gram[(a, b)] = gram[(b, a)];
-            }
-        }
+        gram.fill_lower_triangle_with_upper_triangle();
         let Some(coefficients) = gram.cholesky().map(|c| c.solve(&rhs)) else {
             continue;
         };

@@ -262,13 +262,11 @@ impl SpectrumAnalyzer {
         let residual = match dither {
             Some(d) if d.exact_lines => {
                 let mut rest = signal.to_vec();
-                let reach =
-                    (settings.window.main_lobe_bins() + 1) as f64 * spectrum.frequency_step_hz;
                 subtract_harmonics(
                     &mut rest,
                     sample_rate,
                     d.frequency_hz,
-                    settings.band_hz[1] + reach,
+                    settings.band_hz[1] + spectrum.line_guard_hz(),
                 );
                 Some(self.spectrum(&rest, sample_rate, settings.window)?)
             }

@@ -120,6 +120,11 @@ impl Spectrum {
         k as f64 * self.frequency_step_hz
     }
 
+    /// The window's main lobe and one bin, Hz: bins this close to a line belong to it.
+    pub fn line_guard_hz(&self) -> f64 {
+        (self.window.main_lobe_bins() + 1) as f64 * self.frequency_step_hz
+    }
+
     /// Level of bin `k`, dB re 20 µPa.
     pub fn level_db(&self, k: usize) -> f64 {
         power_to_db(self.power.get(k).copied().unwrap_or(0.0))

@@ -140,22 +140,31 @@ impl DitherBand {
         (centre_hz * spread).max(guard_hz)
     }
 
+    /// The harmonic k f0 (k >= 1) nearest `frequency_hz`: k, how far `frequency_hz` is from
+    /// it and the half-width of its left-out band, Hz.
+    fn nearest(&self, frequency_hz: f64, guard_hz: f64) -> (u32, f64, f64) {
+        let harmonic = (frequency_hz / self.frequency_hz).round().max(1.0);
+        let centre = harmonic * self.frequency_hz;
+        (
+            harmonic as u32,
+            (frequency_hz - centre).abs(),
+            self.half_width(centre, guard_hz),
+        )
+    }
+
     /// The harmonic k (k f0, k >= 1) whose left-out band holds `frequency_hz`, if any; the
     /// band is at least `guard_hz` either side (the window's main lobe and one bin).
     pub fn harmonic_holding(&self, frequency_hz: f64, guard_hz: f64) -> Option<u32> {
-        let harmonic = (frequency_hz / self.frequency_hz).round().max(1.0);
-        let centre = harmonic * self.frequency_hz;
-        ((frequency_hz - centre).abs() <= self.half_width(centre, guard_hz))
-            .then_some(harmonic as u32)
+        let (harmonic, off, half) = self.nearest(frequency_hz, guard_hz);
+        (off <= half).then_some(harmonic)
     }
 
     /// Whether a line at `frequency_hz` has bins in a left-out band: its main lobe and one
     /// bin (`guard_hz`) either side reach into it. A squeal harmonic just outside a band's
     /// edge still loses part of its lobe to it.
     fn reaches(&self, frequency_hz: f64, guard_hz: f64) -> bool {
-        let harmonic = (frequency_hz / self.frequency_hz).round().max(1.0);
-        let centre = harmonic * self.frequency_hz;
-        (frequency_hz - centre).abs() <= self.half_width(centre, guard_hz) + guard_hz
+        let (_, off, half) = self.nearest(frequency_hz, guard_hz);
+        off <= half + guard_hz
     }
 }
 
@@ -173,18 +182,20 @@ pub(crate) fn split(
     counted: bool,
     squeal_margin_db: f64,
 ) -> Option<DitherToneFigures> {
-    let guard = (spectrum.window.main_lobe_bins() + 1) as f64 * spectrum.frequency_step_hz;
+    // The residual is the same signal's spectrum: same bins, same window.
+    let guard = spectrum.line_guard_hz();
     let band = spectrum.bins_in(low, high);
-    let holding = |s: &Spectrum, k: usize| dither.harmonic_holding(s.frequency(k), guard);
+    let in_tone_band = |k: usize| {
+        dither
+            .harmonic_holding(spectrum.frequency(k), guard)
+            .is_some()
+    };
     let all = peak_among(spectrum, band.clone())?;
-    let tone = peak_among(
-        spectrum,
-        band.clone().filter(|&k| holding(spectrum, k).is_some()),
-    )?;
+    let tone = peak_among(spectrum, band.clone().filter(|&k| in_tone_band(k)))?;
     let squeal_spectrum = residual.unwrap_or(spectrum);
     let left_out = |put_back: &[f64], k: usize| {
-        let f = squeal_spectrum.frequency(k);
-        holding(squeal_spectrum, k).is_some() && !put_back.iter().any(|h| (f - h).abs() <= guard)
+        let f = spectrum.frequency(k);
+        in_tone_band(k) && !put_back.iter().any(|h| (f - h).abs() <= guard)
     };
     let outside = |put_back: &[f64]| {
         let put_back = put_back.to_vec();

@@ -260,7 +260,7 @@ impl Model {
         Some(DitherBand {
             frequency_hz: design.frequency,
             relative_bandwidth,
-            exact_lines: relative_bandwidth == 0.0 && self.patch_rotation(design).is_none(),
+            exact_lines: relative_bandwidth == 0.0 && entry.patch_rotation.is_none(),
         })
     }
 

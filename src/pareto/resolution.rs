@@ -116,20 +116,16 @@ pub fn resolved_front(points: &[Vec<f64>], resolutions: &[Resolution]) -> Vec<us
         .collect();
     // Box edges (module doc): no worse beyond one resolution anywhere (by nothing where
     // exact), better beyond one somewhere.
-    let slack: Vec<f64> = (0..resolutions.len().max(points.first().map_or(0, Vec::len)))
-        .map(|i| {
-            if resolution(i).width().is_some() {
-                1.0
-            } else {
-                0.0
-            }
-        })
-        .collect();
+    let slack = |i: usize| f64::from(u8::from(resolution(i).width().is_some()));
     let decisively = |a: usize, b: usize| {
-        let pairs = || scaled[a].iter().zip(&scaled[b]).zip(&slack);
-        a != b
-            && pairs().all(|(((sa, _), (sb, _)), e)| sa <= &(sb + e))
-            && pairs().any(|(((sa, _), (sb, _)), e)| sa < &(sb - e))
+        let pairs = || {
+            scaled[a]
+                .iter()
+                .zip(&scaled[b])
+                .enumerate()
+                .map(|(i, ((sa, _), (sb, _)))| (*sa, *sb, slack(i)))
+        };
+        a != b && pairs().all(|(sa, sb, e)| sa <= sb + e) && pairs().any(|(sa, sb, e)| sa < sb - e)
     };
     let unbeaten: Vec<usize> = front
         .iter()
