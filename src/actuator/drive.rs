@@ -155,7 +155,8 @@ impl Drive {
     /// The drive of the given form for bias, amplitude V0 (V) and (centre) frequency f0 (Hz).
     pub fn new(kind: &DriveInput, bias: f64, amplitude: f64, frequency: f64) -> Self {
         match kind {
-            DriveInput::Sine => Drive::Sine(DriveSignal {
+            // A tracking sine is a sine at the frequency it tracks ([`crate::model`] sets it).
+            DriveInput::Sine | DriveInput::TrackingSine { .. } => Drive::Sine(DriveSignal {
                 bias,
                 amplitude,
                 frequency,

@@ -61,7 +61,7 @@ pub use rotation::{PatchRotation, PatchedWheel, RotationStepper};
 pub use row::{RowDrive, RowPosition, StackRow};
 pub use stack::StackSet;
 
-use crate::problem::actuators::{ActuatorCatalogue, ActuatorInput};
+use crate::problem::actuators::{ActuatorCatalogue, ActuatorInput, DriveInput};
 
 /// Errors of the actuator module.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -141,6 +141,15 @@ impl Actuator {
             Actuator::WheelPatches(p) => p.capacitance(),
             Actuator::RailStack(s) => s.capacitance * f64::from(s.count),
         }
+    }
+
+    /// Whether the entry's drive follows the wheel's frequencies (a tracking sine).
+    pub fn tracks_wheel(&self) -> bool {
+        let kind = match self {
+            Actuator::WheelPatches(p) => &p.drive,
+            Actuator::RailStack(s) => &s.drive,
+        };
+        matches!(kind, DriveInput::TrackingSine { .. })
     }
 
     /// The drive for amplitude V0 (V) and frequency f0 (Hz), at the entry's bias and in its

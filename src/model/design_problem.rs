@@ -75,6 +75,8 @@ pub struct DesignProblem<'a> {
     /// The robust conditions beyond the nominal (name, model), in problem order; empty when
     /// the design is for the nominal condition only.
     conditions: Vec<(String, Model)>,
+    /// What each condition changes, in words, in the order of `conditions`.
+    descriptions: Vec<String>,
     /// Seed frequencies per entry (Hz, [`resonance_frequencies`]), found once: an
     /// eigen-analysis of the coupled system per entry.
     seed_frequencies: OnceLock<Vec<Vec<f64>>>,
@@ -95,6 +97,7 @@ impl<'a> DesignProblem<'a> {
             model,
             entries,
             conditions: Vec::new(),
+            descriptions: Vec::new(),
             seed_frequencies: OnceLock::new(),
         }
     }
@@ -103,12 +106,12 @@ impl<'a> DesignProblem<'a> {
     /// lists none): one model per condition, sharing the wheel and track FE.
     pub fn robust(model: &'a Model) -> Result<Self, ModelError> {
         let mut problem = Self::new(model);
-        problem.conditions = model
-            .loaded
-            .problem
-            .robust
-            .conditions
-            .iter()
+        let p = &model.loaded.problem;
+        let all = p.robust.all_conditions(p.seed);
+        problem.descriptions = all.iter().map(|c| c.inputs.describe()).collect();
+        // The scenarios' models are built side by side; collected in order.
+        problem.conditions = all
+            .par_iter()
             .map(|c| Ok((c.name.clone(), model.varied(&c.inputs)?)))
             .collect::<Result<_, ModelError>>()?;
         Ok(problem)
@@ -148,12 +151,25 @@ impl<'a> DesignProblem<'a> {
     }
 
     fn models(&self) -> Vec<(&str, &Model)> {
+        self.described_models()
+            .into_iter()
+            .map(|(n, _, m)| (n, m))
+            .collect()
+    }
+
+    /// (name, what it changes, model) of each condition, in order.
+    fn described_models(&self) -> Vec<(&str, &str, &Model)> {
         let robust = &self.model.loaded.problem.robust;
         let mut models = Vec::new();
         if self.conditions.is_empty() || robust.include_nominal {
-            models.push((crate::problem::robust::NOMINAL, self.model));
+            models.push((crate::problem::robust::NOMINAL, "", self.model));
         }
-        models.extend(self.conditions.iter().map(|(n, m)| (n.as_str(), m)));
+        models.extend(
+            self.conditions
+                .iter()
+                .zip(&self.descriptions)
+                .map(|((n, m), d)| (n.as_str(), d.as_str(), m)),
+        );
         models
     }
 
@@ -205,17 +221,19 @@ impl<'a> DesignProblem<'a> {
     /// One design over every condition, combined by the robust statistic.
     fn robust_evaluation(&self, point: &DesignPoint) -> Evaluation<DesignOutcome> {
         let robust = &self.model.loaded.problem.robust;
-        let models = self.models();
+        let models = self.described_models();
         // Collected in condition order: the result does not depend on the thread count.
         let scored: Vec<Evaluation<DesignOutcome>> = models
             .par_iter()
-            .map(|(_, m)| self.scored(m.evaluate(point)))
+            .map(|(_, _, m)| self.scored(m.evaluate(point)))
             .collect();
         let figures: Vec<ConditionFigures> = models
             .iter()
             .zip(&scored)
-            .map(|((name, _), e)| ConditionFigures {
+            .map(|((name, inputs, _), e)| ConditionFigures {
                 name: name.to_string(),
+                inputs: inputs.to_string(),
+                squeals: e.details.metrics.as_ref().map(|m| m.squeal),
                 state: e.details.state.describe(),
                 peak_spl_db: e.details.first_level(),
                 total_spl_db: e.details.second_level(),
@@ -226,7 +244,7 @@ impl<'a> DesignProblem<'a> {
         let failed = models
             .iter()
             .zip(&scored)
-            .find_map(|((name, _), e)| match &e.state {
+            .find_map(|((name, _, _), e)| match &e.state {
                 EvalState::Failed(why) => Some(format!("at condition \"{name}\": {why}")),
                 EvalState::Ok => None,
             });

@@ -105,8 +105,15 @@ pub struct RobustFigures {
 /// One condition's figures of a design.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ConditionFigures {
-    /// Condition name from the problem file.
+    /// Condition name from the problem file ("scenario k" for a drawn scenario).
     pub name: String,
+    /// What the condition changes, in words (empty for the nominal).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub inputs: String,
+    /// Whether the run squeals (a tonal peak at the receiver, [`crate::metrics`]); absent
+    /// if the run was not physical.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub squeals: Option<bool>,
     /// How the run ended, in words.
     pub state: String,
     /// Peak SPL, dB re 20 uPa (absent if the run was not physical).
@@ -289,13 +296,34 @@ impl Model {
     /// window (Pa, at the integrator's rate; empty if the run was not physical) and the
     /// outcome.
     pub fn run(&self, design: &DesignPoint) -> (SimOutput, Vec<f64>, DesignOutcome) {
-        let row = design
+        let driven = self.driven(design);
+        let row = driven
             .actuator
             .and_then(|i| self.actuators.get(i))
             .and_then(|a| a.row.as_ref());
-        match row {
-            Some(row) if row.positions.len() > 1 => self.run_passing(design, row),
-            _ => self.run_at(design, 0),
+        let (out, pressure, mut outcome) = match row {
+            Some(row) if row.positions.len() > 1 => self.run_passing(&driven, row),
+            _ => self.run_at(&driven, 0),
+        };
+        // The design is the search's (f0 on the problem's own wheel).
+        outcome.design = *design;
+        (out, pressure, outcome)
+    }
+
+    /// The design as it drives this model: a tracking drive's f0 times
+    /// [`Model::tracking_factor`] (it follows a shifted wheel), any other as it is.
+    pub fn driven(&self, design: &DesignPoint) -> DesignPoint {
+        let tracks = design
+            .actuator
+            .and_then(|i| self.actuators.get(i))
+            .is_some_and(|a| a.actuator.tracks_wheel());
+        if tracks {
+            DesignPoint {
+                frequency: design.frequency * self.tracking_factor,
+                ..*design
+            }
+        } else {
+            *design
         }
     }
 

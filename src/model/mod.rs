@@ -136,6 +136,10 @@ pub struct Model {
     pub settings: SimSettings,
     /// Acoustic metrics settings from `[radiation]`.
     pub metrics: MetricsSettings,
+    /// Factor a tracking drive's frequency is multiplied by on this model against the
+    /// design variable f0: (1 + wheel_frequency_shift) (1 + tracking_error) of a scenario
+    /// ([`Variation`]), 1 for the problem's own wheel.
+    pub tracking_factor: f64,
 }
 
 impl Model {
@@ -182,6 +186,7 @@ impl Model {
             actuators,
             settings,
             metrics: p.radiation.metrics_settings(p.simulation.window),
+            tracking_factor: 1.0,
         })
     }
 

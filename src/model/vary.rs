@@ -40,7 +40,9 @@ impl Model {
         if let Some(height) = variation.receiver_height {
             p.radiation.receiver_height = height;
         }
-        let violations = p.validate();
+        let mut check = crate::problem::Validator::default();
+        check.section("robust", |v| variation.validate(v));
+        let violations = check.into_violations().into_iter().chain(p.validate());
         if let Some(first) = violations.into_iter().next() {
             return Err(ModelError::Problem(self.loaded.invalid(first)));
         }
@@ -64,6 +66,21 @@ impl Model {
                 scale_damping(&mut actuator.wheel, factor);
             }
         }
+        if let Some(shift) = variation.wheel_frequency_shift {
+            // Checked with the problem's values above (a shift above -1).
+            let factor = 1.0 + shift;
+            scale_frequencies(&mut model.wheel, factor);
+            for actuator in &mut model.actuators {
+                scale_frequencies(&mut actuator.wheel, factor);
+            }
+            model.tracking_factor *= factor;
+        }
+        if let Some(error) = variation.tracking_error {
+            model.tracking_factor *= 1.0 + error;
+        }
+        if let Some(factor) = variation.memory_time_factor {
+            model.contact.friction_memory = model.contact.friction_memory.map(|tau| tau * factor);
+        }
         if variation.receiver_distance.is_some() || variation.receiver_height.is_some() {
             let rate = model.settings.sample_rate;
             model.radiator = radiator_for(&model.loaded, &model.wheel, rate)?;
@@ -85,6 +102,14 @@ impl Model {
             )?;
         }
         Ok(model)
+    }
+}
+
+/// Every mode's natural frequency times `factor`, the mode shapes kept (a uniform change of
+/// the wheel's stiffness over its mass: temperature through Young's modulus).
+fn scale_frequencies(wheel: &mut WheelModel, factor: f64) {
+    for mode in &mut wheel.modes {
+        mode.natural_frequency *= factor;
     }
 }
 

@@ -256,6 +256,18 @@ pub enum DriveInput {
     /// V0 sin(2 pi f0 t) (Eq 18), the paper's.
     #[default]
     Sine,
+    /// A sine whose frequency follows the wheel (MODEL.md Sec 6): a phase-locked loop on the
+    /// measured wheel response holds f0 at a fixed ratio to the wheel's modal frequencies,
+    /// so on a wheel whose modes lie a relative `s` higher the drive runs at f0 (1 + s),
+    /// with the loop's relative `tracking_error` (`[robust.uncertain]`). f0, the design
+    /// variable, is the frequency on the problem's own wheel.
+    TrackingSine {
+        /// Bandwidth of the tracking loop, Hz. Default 2 Hz. The loop settles in about
+        /// 1 / (2 pi bandwidth) and follows frequency drifts much slower than that (a rim
+        /// heating by 1 K/s moves a 1.8 kHz mode by 0.23 Hz/s); a simulation starts locked.
+        #[serde(default = "default_loop_bandwidth")]
+        loop_bandwidth_hz: f64,
+    },
     /// Band-limited random dither: a multisine of `components` equal-amplitude tones evenly
     /// spread over f0 (1 +- relative_bandwidth / 2), with seeded random phases; its peak never
     /// exceeds V0.
@@ -271,6 +283,9 @@ pub enum DriveInput {
     },
 }
 
+fn default_loop_bandwidth() -> f64 {
+    2.0
+}
 fn default_components() -> u32 {
     32
 }
@@ -330,6 +345,11 @@ fn validate_voltages(v: &mut Validator, range: [f64; 2], bias: Option<f64>) {
 }
 
 fn validate_drive(v: &mut Validator, drive: &DriveInput) {
+    if let DriveInput::TrackingSine { loop_bandwidth_hz } = drive {
+        v.section("drive", |v| {
+            v.positive("loop_bandwidth_hz", *loop_bandwidth_hz, "Hz")
+        });
+    }
     if let DriveInput::Random {
         relative_bandwidth,
         components,

@@ -22,6 +22,7 @@ pub mod receptance_file;
 pub mod robust;
 pub mod simulation;
 pub mod track;
+pub mod uncertain;
 pub mod wheel;
 
 use std::path::{Path, PathBuf};

@@ -15,6 +15,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::uncertain::UncertainInput;
 use super::Validator;
 
 /// Inputs to change from the problem's own values, each `None` to keep the problem's value.
@@ -40,6 +41,20 @@ pub struct Variation {
     pub receiver_distance: Option<f64>,
     /// Receiver's height above the rail head, m (`radiation.receiver_height`).
     pub receiver_height: Option<f64>,
+    /// Relative shift of every wheel mode's natural frequency, dimensionless (-0.01: 1 %
+    /// lower), above -1: the next wheel, a hot rim, a worn one. The mode shapes are kept
+    /// (a uniform shift is what a change of Young's modulus gives, as temperature does).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheel_frequency_shift: Option<f64>,
+    /// Factor on the friction memory's time constant (`contact.friction.memory_time`),
+    /// dimensionless; no effect on the instantaneous law.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub memory_time_factor: Option<f64>,
+    /// Relative error of a tracking drive's frequency, dimensionless, above -1: the
+    /// tracked f0 is f0 (1 + wheel_frequency_shift) (1 + tracking_error); no effect on
+    /// other drives.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tracking_error: Option<f64>,
 }
 
 impl Variation {
@@ -48,8 +63,50 @@ impl Variation {
         self == &Variation::default()
     }
 
+    /// Sets the input of `key` (a field name) to `value`; unknown keys are ignored.
+    pub fn set(&mut self, key: &str, value: f64) {
+        let slot = match key {
+            "speed_kmh" => &mut self.speed_kmh,
+            "normal_force" => &mut self.normal_force,
+            "lateral_creepage" => &mut self.lateral_creepage,
+            "mu_static" => &mut self.mu_static,
+            "shear_strength_factor" => &mut self.shear_strength_factor,
+            "wheel_damping_factor" => &mut self.wheel_damping_factor,
+            "receiver_distance" => &mut self.receiver_distance,
+            "receiver_height" => &mut self.receiver_height,
+            "wheel_frequency_shift" => &mut self.wheel_frequency_shift,
+            "memory_time_factor" => &mut self.memory_time_factor,
+            "tracking_error" => &mut self.tracking_error,
+            _ => return,
+        };
+        *slot = Some(value);
+    }
+
+    /// The changed inputs in words, for tables ("speed_kmh 52.1, wheel_frequency_shift
+    /// -0.0081").
+    pub fn describe(&self) -> String {
+        let given = [
+            ("speed_kmh", self.speed_kmh),
+            ("normal_force", self.normal_force),
+            ("lateral_creepage", self.lateral_creepage),
+            ("mu_static", self.mu_static),
+            ("shear_strength_factor", self.shear_strength_factor),
+            ("wheel_damping_factor", self.wheel_damping_factor),
+            ("receiver_distance", self.receiver_distance),
+            ("receiver_height", self.receiver_height),
+            ("wheel_frequency_shift", self.wheel_frequency_shift),
+            ("memory_time_factor", self.memory_time_factor),
+            ("tracking_error", self.tracking_error),
+        ];
+        given
+            .iter()
+            .filter_map(|(k, x)| x.map(|x| format!("{k} {x:.4}")))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
     /// Checks the given values: positive and finite where a physical quantity must be.
-    pub(super) fn validate(&self, v: &mut Validator) {
+    pub fn validate(&self, v: &mut Validator) {
         let positive = [
             ("speed_kmh", self.speed_kmh, "km/h"),
             ("normal_force", self.normal_force, "N"),
@@ -74,6 +131,24 @@ impl Variation {
         }
         if let Some(h) = self.receiver_height {
             v.finite("receiver_height", h, "m");
+        }
+        if let Some(f) = self.memory_time_factor {
+            v.positive("memory_time_factor", f, "(factor)");
+        }
+        // A shift of -1 or below would make a frequency zero or negative.
+        for (key, value) in [
+            ("wheel_frequency_shift", self.wheel_frequency_shift),
+            ("tracking_error", self.tracking_error),
+        ] {
+            if let Some(x) = value {
+                if v.finite(key, x, "(relative)") && x <= -1.0 {
+                    v.fail(
+                        key,
+                        "a relative shift above -1 (a frequency stays positive)",
+                        x,
+                    );
+                }
+            }
         }
     }
 }
@@ -116,6 +191,10 @@ pub struct RobustInput {
     /// The further conditions.
     #[serde(default)]
     pub conditions: Vec<ConditionInput>,
+    /// Ranges of uncertain inputs and the scenario set drawn from them (`[robust.uncertain]`,
+    /// [`super::uncertain`]); the scenarios follow the listed conditions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertain: Option<UncertainInput>,
 }
 
 fn default_true() -> bool {
@@ -128,7 +207,17 @@ pub const NOMINAL: &str = "nominal";
 impl RobustInput {
     /// Whether a robust design is asked for (at least one condition beyond the nominal).
     pub fn is_active(&self) -> bool {
-        !self.conditions.is_empty()
+        !self.conditions.is_empty() || self.uncertain.as_ref().is_some_and(|u| u.scenarios > 0)
+    }
+
+    /// Every condition beyond the nominal: the listed ones, then the scenarios drawn from
+    /// `[robust.uncertain]` with `problem_seed` (unless the section gives its own seed).
+    pub fn all_conditions(&self, problem_seed: u64) -> Vec<ConditionInput> {
+        let mut all = self.conditions.clone();
+        if let Some(u) = &self.uncertain {
+            all.extend(u.draw(problem_seed));
+        }
+        all
     }
 
     /// Combines per-condition values of one objective (all finite) by the statistic.
@@ -166,11 +255,15 @@ impl RobustInput {
             ),
             _ => {}
         }
+        if let Some(u) = &self.uncertain {
+            v.section("uncertain", |v| u.validate(v));
+        }
         for (i, c) in self.conditions.iter().enumerate() {
             v.item("conditions", i, |v| {
                 if c.name.trim().is_empty() {
                     v.fail("name", "a non-empty condition name", "\"\"");
                 } else if c.name == NOMINAL && self.include_nominal
+                    || c.name.starts_with("scenario ") && self.uncertain.is_some()
                     || self.conditions[..i].iter().any(|o| o.name == c.name)
                 {
                     v.fail("name", "a name used by no other condition", &c.name);
