@@ -104,8 +104,12 @@ pub struct LimitReport {
     /// (infinite for a zero sliding velocity). An indicator, not a constraint.
     pub dither_velocity_ratio: f64,
     /// Dither frequency over the stack's first axial resonance, dimensionless (stacks only):
-    /// above ~0.3 the massless-spring model of Eq 21 is stretched.
+    /// above ~0.3 the massless-spring model of Eq 21 is stretched (`mechanics = "rod"`
+    /// models the resonance).
     pub frequency_over_resonance: Option<f64>,
+    /// Steady temperature rise of a stack from dielectric loss at f0, K (stacks only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub temperature_rise: Option<f64>,
     /// The constraints, g <= 0 feasible.
     pub constraints: Vec<Constraint>,
     /// All constraints hold.
@@ -172,6 +176,7 @@ pub fn evaluate(actuator: &Actuator, drive: &Drive, inputs: &LimitInputs<'_>) ->
         peak_current: drive.peak_current(capacitance),
         dither_velocity_ratio: inputs.dither_velocity_amplitude / inputs.sliding_velocity,
         frequency_over_resonance: None,
+        temperature_rise: None,
         constraints: Vec::new(),
         feasible: true,
         worst_margin: 0.0,
@@ -208,6 +213,24 @@ pub fn evaluate(actuator: &Actuator, drive: &Drive, inputs: &LimitInputs<'_>) ->
                 stack.max_elongation,
                 "m",
             ));
+            // Self-heating and the amplifier's current at f0 (per stack of the set).
+            let f0 = drive_frequency(drive);
+            let rise = stack.temperature_rise(drive.amplitude(), f0);
+            report.temperature_rise = Some(rise);
+            constraints.push(ratio_constraint(
+                "stack_temperature_rise",
+                rise,
+                stack.max_temperature_rise,
+                "K",
+            ));
+            if let Some(limit) = stack.max_current {
+                constraints.push(ratio_constraint(
+                    "stack_current",
+                    report.peak_current,
+                    limit,
+                    "A",
+                ));
+            }
         }
         Actuator::WheelPatches(patches) => {
             let along = patches.field(v_hi).max(0.0);

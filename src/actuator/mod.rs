@@ -53,6 +53,7 @@ pub mod patch;
 pub mod rotation;
 pub mod row; // stack rows away from the contact
 pub mod stack;
+pub mod stack_rod;
 
 pub use drive::{Drive, DriveSignal, RandomDither};
 pub use limits::{Constraint, LimitInputs, LimitReport, LinearConstraint};

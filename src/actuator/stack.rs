@@ -43,8 +43,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::material::{modulus_from_compliance, plate_capacitance};
+use super::stack_rod::{self, MaterialLimits, StackDatasheet, StackRod};
 use super::ActuatorError;
-use crate::problem::actuators::{DriveInput, PassingStatistic, StackSetInput};
+use crate::problem::actuators::{DriveInput, PassingStatistic, StackMechanics, StackSetInput};
 
 /// A built rail stack set (one stack, or a row of identical stacks on one voltage).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -89,6 +90,22 @@ pub struct StackSet {
     pub passing_statistic: PassingStatistic,
     /// Form of the dither signal.
     pub drive: DriveInput,
+    /// The stack as a distributed rod (`mechanics = "rod"`, a stack at the contact); `None`:
+    /// the massless spring of Eq 21.
+    #[serde(skip)]
+    pub rod: Option<StackRod>,
+    /// Dielectric loss tangent, dimensionless.
+    pub loss_tangent: f64,
+    /// Heat-transfer coefficient of the side surface, W/(m^2 K).
+    pub heat_transfer_coefficient: f64,
+    /// Largest steady temperature rise, K.
+    pub max_temperature_rise: f64,
+    /// Largest current amplitude of the amplifier, A (`None`: no limit).
+    pub max_current: Option<f64>,
+    /// Where the stack's data contradict each other or the material's limits (free strain,
+    /// blocked stress, stroke against the layers, an unreachable maximum elongation), each
+    /// with its numbers ([`stack_rod::consistency_findings`]).
+    pub findings: Vec<String>,
 }
 
 impl StackSet {
@@ -120,11 +137,42 @@ impl StackSet {
                     input.layer_thickness,
                 )
         });
+        let stiffness = input.stiffness.unwrap_or(material_stiffness);
+        let at_contact = input.count == 1 && input.distance_from_contact == 0.0;
+        let rod = (input.mechanics == StackMechanics::Rod && at_contact).then(|| {
+            StackRod::from_datasheet_stiffness(
+                input.length,
+                area,
+                stiffness,
+                input.material.density,
+                input.loss_factor,
+                input.mount_stiffness,
+            )
+        });
+        let findings = stack_rod::consistency_findings(
+            &StackDatasheet {
+                stroke_per_volt,
+                max_voltage: v_max,
+                length: input.length,
+                area,
+                stiffness,
+                d33: input.material.d33,
+                layer_thickness: Some(input.layer_thickness),
+                max_elongation: Some(input.max_elongation),
+            },
+            &MaterialLimits {
+                max_strain: input.max_strain,
+                max_blocked_stress: input.max_blocked_stress,
+            },
+        )
+        .into_iter()
+        .map(|f| f.message)
+        .collect();
         Ok(Self {
             name: input.name.clone(),
             length: input.length,
             area,
-            stiffness: input.stiffness.unwrap_or(material_stiffness),
+            stiffness,
             material_stiffness,
             stroke_per_volt,
             d33: input.material.d33,
@@ -141,6 +189,12 @@ impl StackSet {
             passing_positions: input.passing_positions,
             passing_statistic: input.passing_statistic,
             drive: input.drive.clone(),
+            rod,
+            loss_tangent: input.loss_tangent,
+            heat_transfer_coefficient: input.heat_transfer_coefficient,
+            max_temperature_rise: input.max_temperature_rise,
+            max_current: input.max_current,
+            findings,
         })
     }
 
@@ -258,8 +312,31 @@ impl StackSet {
     }
 
     /// First axial resonance of a stack with its base fixed and its head free, Hz:
-    /// sqrt(E_p / rho) / (4 L_p).
+    /// sqrt(E / rho) / (4 L_p) with the effective modulus E = K_A L_p / A_p of the
+    /// stiffness used (the datasheet's includes glue and end pieces, and the stack's mass
+    /// moves with it).
     pub fn first_resonance(&self) -> f64 {
-        (self.modulus / self.density).sqrt() / (4.0 * self.length)
+        let modulus = self.stiffness * self.length / self.area;
+        (modulus / self.density).sqrt() / (4.0 * self.length)
+    }
+
+    /// |G(f0)| of the rod ([`StackRod::drive_factor`]): the drive force on a blocked rail
+    /// at f0 over its static value K_A n_p d33 V, dimensionless; 1 for the massless spring.
+    pub fn drive_gain(&self, frequency_hz: f64) -> f64 {
+        self.rod
+            .map_or(1.0, |rod| rod.drive_factor(frequency_hz).norm())
+    }
+
+    /// Steady temperature rise from dielectric loss at amplitude V0 (V) and f0 (Hz), K:
+    /// omega C V0^2 tan delta / 2 over h pi D L (the side surface).
+    pub fn temperature_rise(&self, amplitude: f64, frequency_hz: f64) -> f64 {
+        let power =
+            stack_rod::dielectric_loss_power(frequency_hz, self.capacitance, amplitude, self.loss_tangent);
+        let diameter = (4.0 * self.area / std::f64::consts::PI).sqrt();
+        stack_rod::temperature_rise(
+            power,
+            self.heat_transfer_coefficient,
+            stack_rod::lateral_surface(diameter, self.length),
+        )
     }
 }

@@ -433,6 +433,21 @@ pub fn run(args: &Args, quiet: bool, verbose: u8) -> Result<(), CliError> {
                 message: format!("contact: {w:?}"),
             });
         }
+        // A stack whose data contradict each other, located at its catalogue entry.
+        for (i, a) in model.actuators.iter().enumerate() {
+            if let dither_opt::actuator::Actuator::RailStack(stack) = &a.actuator {
+                for finding in &stack.findings {
+                    data.warnings.push(Warning {
+                        kind: WarningKind::Other,
+                        message: format!(
+                            "{}: actuators.entry[{i}] \"{}\": {finding}",
+                            loaded.source.name.display(),
+                            stack.name
+                        ),
+                    });
+                }
+            }
+        }
         record.finish(started);
         data.provenance = Some(Provenance {
             run: record.clone(),

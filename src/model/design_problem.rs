@@ -19,8 +19,10 @@ use crate::pareto::Resolution;
 
 /// Names of the constraint slots, fixed for every category so that the optimiser sees one
 /// constraint vector; a limit an actuator does not have reads -1 (satisfied by a margin).
-pub const CONSTRAINTS: [&str; 6] = [
+pub const CONSTRAINTS: [&str; 8] = [
     "stack_elongation",
+    "stack_temperature_rise",
+    "stack_current",
     "voltage_max",
     "voltage_min",
     "field_along_poling",

@@ -239,7 +239,7 @@ impl Model {
                     };
                     (
                         wheel_oscillators(&a.wheel, &a.wheel_input_per_volt),
-                        track_oscillators(track, a.rail_force_per_volt),
+                        track_oscillators(track, a.rail_force_per_volt_at(design.frequency)),
                         design.amplitude,
                         drive_tones(&a.actuator.drive(design.amplitude, design.frequency)),
                     )

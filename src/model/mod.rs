@@ -91,6 +91,15 @@ pub struct ActuatorModel {
 }
 
 impl ActuatorModel {
+    /// Lateral force on the rail per volt of AC drive at f0 (Hz), N/V:
+    /// [`ActuatorModel::rail_force_per_volt`] times the stack rod's |G(f0)|.
+    pub fn rail_force_per_volt_at(&self, frequency_hz: f64) -> f64 {
+        match &self.actuator {
+            Actuator::RailStack(stack) => self.rail_force_per_volt * stack.drive_gain(frequency_hz),
+            Actuator::WheelPatches(_) => self.rail_force_per_volt,
+        }
+    }
+
     /// Static lateral rail displacement under the drive's bias, m: the stack's bias pushes
     /// the rail against the track's static stiffness (Eq 21); zero for wheel patches. The
     /// elongation limit is checked on the dynamic displacement plus this offset.
@@ -389,13 +398,21 @@ fn build_actuator(
         }
         // ---- end stack rows ----
         Actuator::RailStack(stack) => {
-            let band = crate::track::fit_band(p);
-            let track = TrackModel::build(
-                &p.track,
-                imported,
-                band,
-                Some(stack.lateral_spring_at_contact()),
-            )?;
+            let track = match &stack.rod {
+                // The rod's dynamic stiffness at the contact, its resonances and its mass
+                // included, on the plain track's receptance (FE or imported).
+                Some(rod) => {
+                    let bare = &track.lateral_receptance_without_spring;
+                    let loaded = bare.with_grounded_impedance(|f| rod.head_dynamic_stiffness(f));
+                    track.with_lateral_receptance(&p.track, loaded, bare.clone())?
+                }
+                None => TrackModel::build(
+                    &p.track,
+                    imported,
+                    crate::track::fit_band(p),
+                    Some(stack.lateral_spring_at_contact()),
+                )?,
+            };
             Ok(ActuatorModel {
                 actuator: actuator.clone(),
                 wheel: wheel.clone(),

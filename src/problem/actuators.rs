@@ -207,8 +207,78 @@ pub struct StackSetInput {
     /// The dither signal's form. Default: `kind = "sine"` (Eq 18).
     #[serde(default)]
     pub drive: DriveInput,
+    /// Mechanical model of the stack: `"rod"` (default), a distributed rod whose first
+    /// quarter-wave resonance and mass load the rail ([`crate::actuator::stack_rod`]), or
+    /// `"massless"`, the spring of Eq 21 as the paper has it. A stack away from the contact
+    /// (a row in the rail FE) is always the spring.
+    #[serde(default)]
+    pub mechanics: StackMechanics,
+    /// Structural loss factor of the stack's modulus, dimensionless. Default 0.02 (a
+    /// mechanical quality factor of 50; soft PZT datasheets give Q_m 50-100).
+    #[serde(default = "default_stack_loss_factor")]
+    pub loss_factor: f64,
+    /// Stiffness of the mount the stack's base sits on, N/m (the bracket to the sleeper or
+    /// the slab). Default: rigid.
+    #[serde(default)]
+    pub mount_stiffness: Option<f64>,
+    /// Dielectric loss tangent tan delta at the drive, dimensionless: the stack heats by
+    /// omega C V0^2 tan delta / 2. Default 0.02 (soft PZT at low field; it rises with the
+    /// field).
+    #[serde(default = "default_loss_tangent")]
+    pub loss_tangent: f64,
+    /// Heat-transfer coefficient from the stack's side surface to the air, W/(m^2 K).
+    /// Default 10 (free convection in air, 2-25 W/(m^2 K)); the end faces are not counted.
+    #[serde(default = "default_heat_transfer")]
+    pub heat_transfer_coefficient: f64,
+    /// Largest steady temperature rise from self-heating at f0, K. Default 40 K (a stack at
+    /// a 40 C trackside ambient stays at 80 C, well below the depolarisation of soft PZT;
+    /// an assumption).
+    #[serde(default = "default_temperature_rise")]
+    pub max_temperature_rise: f64,
+    /// Largest current the amplifier delivers (amplitude), A. Default: no limit.
+    #[serde(default)]
+    pub max_current: Option<f64>,
+    /// Largest free strain of the material, dimensionless: a stroke per volt that exceeds
+    /// it at V_max contradicts itself (a warning). Default 1.5e-3 (PZT multilayer stacks
+    /// reach 0.10-0.15 %).
+    #[serde(default = "default_max_strain")]
+    pub max_strain: f64,
+    /// Largest blocked stress K_A stroke / A, Pa (a warning above it). Default 30 MPa (a
+    /// typical stack datasheet value).
+    #[serde(default = "default_max_blocked_stress")]
+    pub max_blocked_stress: f64,
     /// Material constants (paper Table 7).
     pub material: StackMaterialInput,
+}
+
+/// Mechanical model of a rail stack (`mechanics`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StackMechanics {
+    /// A distributed rod (default).
+    #[default]
+    Rod,
+    /// The massless spring of Eq 21.
+    Massless,
+}
+
+fn default_stack_loss_factor() -> f64 {
+    0.02
+}
+fn default_loss_tangent() -> f64 {
+    0.02
+}
+fn default_heat_transfer() -> f64 {
+    10.0
+}
+fn default_temperature_rise() -> f64 {
+    40.0
+}
+fn default_max_strain() -> f64 {
+    1.5e-3
+}
+fn default_max_blocked_stress() -> f64 {
+    30e6
 }
 
 /// How the passing positions of a stack row are combined (`passing_statistic`).
@@ -470,6 +540,22 @@ impl StackSetInput {
             v.fail("count", "at least one stack", self.count);
         }
         v.positive("spacing", self.spacing, "m");
+        v.non_negative("loss_factor", self.loss_factor, "(dimensionless)");
+        if let Some(k) = self.mount_stiffness {
+            v.positive("mount_stiffness", k, "N/m");
+        }
+        v.non_negative("loss_tangent", self.loss_tangent, "(dimensionless)");
+        v.positive(
+            "heat_transfer_coefficient",
+            self.heat_transfer_coefficient,
+            "W/(m^2 K)",
+        );
+        v.positive("max_temperature_rise", self.max_temperature_rise, "K");
+        if let Some(i) = self.max_current {
+            v.positive("max_current", i, "A");
+        }
+        v.positive("max_strain", self.max_strain, "(dimensionless)");
+        v.positive("max_blocked_stress", self.max_blocked_stress, "Pa");
         validate_drive(v, &self.drive);
         let at_contact = self.count == 1 && self.distance_from_contact == 0.0;
         if !at_contact && matches!(self.drive, DriveInput::Random { .. }) {

@@ -15,11 +15,14 @@ pub(super) fn robust_blocks(r: &crate::model::RobustFigures, explain: bool, out:
             r.conditions.len()
         )));
     }
+    out.push(p(quench_share(r)));
     let db = |x: Option<f64>| x.map(fmt_db).unwrap_or_else(|| "-".to_string());
     out.push(Block::Table {
         headers: [
             "condition",
+            "changed inputs",
             "state",
+            "squeal",
             "peak SPL",
             "peak at",
             "total SPL",
@@ -33,7 +36,18 @@ pub(super) fn robust_blocks(r: &crate::model::RobustFigures, explain: bool, out:
             .map(|c| {
                 vec![
                     c.name.clone(),
+                    if c.inputs.is_empty() {
+                        "(the problem's own)".to_string()
+                    } else {
+                        c.inputs.clone()
+                    },
                     c.state.clone(),
+                    match c.squeals {
+                        Some(true) => "squeals",
+                        Some(false) => "quenched",
+                        None => "-",
+                    }
+                    .to_string(),
                     db(c.peak_spl_db),
                     c.peak_frequency_hz
                         .map(|f| with_unit(f, "Hz"))
@@ -44,6 +58,28 @@ pub(super) fn robust_blocks(r: &crate::model::RobustFigures, explain: bool, out:
             })
             .collect(),
     });
+}
+
+/// "Quenched in k of n conditions (...)": the share of the scenarios in which the design
+/// leaves no squeal tone at the receiver, and where it does not.
+pub fn quench_share(r: &crate::model::RobustFigures) -> String {
+    let n = r.conditions.len();
+    let quenched = r.conditions.iter().filter(|c| c.squeals == Some(false)).count();
+    let squealing: Vec<&str> = r
+        .conditions
+        .iter()
+        .filter(|c| c.squeals != Some(false))
+        .map(|c| c.name.as_str())
+        .collect();
+    if squealing.is_empty() {
+        format!("Quenched in every one of the {n} conditions.")
+    } else {
+        format!(
+            "Quenched in {quenched} of {n} conditions ({:.0} %); squeals (or does not run) in: {}.",
+            100.0 * quenched as f64 / n.max(1) as f64,
+            squealing.join(", ")
+        )
+    }
 }
 
 pub(super) fn design_blocks(data: &ReportData, d: &DesignSummary, out: &mut Vec<Block>) {

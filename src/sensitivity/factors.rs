@@ -45,11 +45,21 @@ pub enum FactorKind {
     /// Receiver's height above the rail head, m. Range 0.5-1.5 m: the paper's microphones
     /// (Sec 2: microphone 2 at 0.5 m, microphones 1, 3 and 4 at 1.5 m).
     ReceiverHeight,
+    /// Relative shift of every wheel mode's frequency, dimensionless. Range -2 % to +1 %:
+    /// wheel-to-wheel scatter of about 1 % and the rim's temperature (-0.013 %/K, half the
+    /// fall of steel's Young's modulus: -1 % at 80 K of braking heat); assumed.
+    WheelFrequencyShift,
+    /// Factor on the friction memory's time constant, dimensionless. Range x0.5-x2:
+    /// assumed (the flash temperature's time scale is known to about a factor of two).
+    MemoryTimeFactor,
+    /// Relative frequency error of a tracking drive, dimensionless. Range -0.1 % to
+    /// +0.1 %: assumed (twice the case study's scenario range); no effect on fixed drives.
+    TrackingError,
 }
 
 impl FactorKind {
     /// Every factor, in the order of the table (friction first, the receiver last).
-    pub const ALL: [FactorKind; 8] = [
+    pub const ALL: [FactorKind; 11] = [
         FactorKind::MuStatic,
         FactorKind::ShearStrengthFactor,
         FactorKind::LateralCreepage,
@@ -58,6 +68,9 @@ impl FactorKind {
         FactorKind::WheelDampingFactor,
         FactorKind::ReceiverDistance,
         FactorKind::ReceiverHeight,
+        FactorKind::WheelFrequencyShift,
+        FactorKind::MemoryTimeFactor,
+        FactorKind::TrackingError,
     ];
 
     /// The key, as in [`Variation`] (`mu_static`, `speed_kmh`, ...).
@@ -71,6 +84,9 @@ impl FactorKind {
             FactorKind::WheelDampingFactor => "wheel_damping_factor",
             FactorKind::ReceiverDistance => "receiver_distance",
             FactorKind::ReceiverHeight => "receiver_height",
+            FactorKind::WheelFrequencyShift => "wheel_frequency_shift",
+            FactorKind::MemoryTimeFactor => "memory_time_factor",
+            FactorKind::TrackingError => "tracking_error",
         }
     }
 
@@ -102,6 +118,11 @@ impl FactorKind {
             FactorKind::WheelDampingFactor => "assumed (x0.5-x2)",
             FactorKind::ReceiverDistance => "assumed around ISO 3095's 7.5 m",
             FactorKind::ReceiverHeight => "paper Sec 2 microphones (0.5 m and 1.5 m)",
+            FactorKind::WheelFrequencyShift => {
+                "wheel scatter (about 1 %) and rim temperature (-0.013 %/K); assumed"
+            }
+            FactorKind::MemoryTimeFactor => "assumed (x0.5-x2)",
+            FactorKind::TrackingError => "assumed (+-0.1 %)",
         }
     }
 
@@ -110,7 +131,10 @@ impl FactorKind {
         let p = &model.loaded.problem;
         match self {
             FactorKind::MuStatic => model.contact.mu_static,
-            FactorKind::ShearStrengthFactor | FactorKind::WheelDampingFactor => 1.0,
+            FactorKind::ShearStrengthFactor
+            | FactorKind::WheelDampingFactor
+            | FactorKind::MemoryTimeFactor => 1.0,
+            FactorKind::WheelFrequencyShift | FactorKind::TrackingError => 0.0,
             FactorKind::LateralCreepage => p.operating.lateral_creepage,
             FactorKind::SpeedKmh => p.operating.speed_kmh,
             FactorKind::NormalForce => p.operating.normal_force,
@@ -130,6 +154,9 @@ impl FactorKind {
             FactorKind::WheelDampingFactor => (0.5, 2.0),
             FactorKind::ReceiverDistance => (5.0, 10.0),
             FactorKind::ReceiverHeight => (0.5, 1.5),
+            FactorKind::WheelFrequencyShift => (-0.02, 0.01),
+            FactorKind::MemoryTimeFactor => (0.5, 2.0),
+            FactorKind::TrackingError => (-1e-3, 1e-3),
         }
     }
 
@@ -154,6 +181,9 @@ impl FactorKind {
             FactorKind::WheelDampingFactor => v.wheel_damping_factor = Some(value),
             FactorKind::ReceiverDistance => v.receiver_distance = Some(value),
             FactorKind::ReceiverHeight => v.receiver_height = Some(value),
+            FactorKind::WheelFrequencyShift => v.wheel_frequency_shift = Some(value),
+            FactorKind::MemoryTimeFactor => v.memory_time_factor = Some(value),
+            FactorKind::TrackingError => v.tracking_error = Some(value),
         }
         v
     }

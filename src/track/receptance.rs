@@ -28,6 +28,21 @@ impl Receptance {
         }
     }
 
+    /// The receptance with a grounded element of dynamic stiffness `stiffness(f)` (N/m,
+    /// complex, e^{+i omega t}) at the same point: h / (1 + K(f) h). A real constant K is
+    /// [`Receptance::with_grounded_spring`].
+    pub fn with_grounded_impedance(&self, stiffness: impl Fn(f64) -> Complex<f64>) -> Receptance {
+        Receptance {
+            frequencies: self.frequencies.clone(),
+            values: self
+                .frequencies
+                .iter()
+                .zip(&self.values)
+                .map(|(&f, h)| h / (Complex::new(1.0, 0.0) + stiffness(f) * h))
+                .collect(),
+        }
+    }
+
     /// Magnitudes, dB re 1 m/N.
     pub fn magnitude_db(&self) -> Vec<f64> {
         self.values
