@@ -62,6 +62,7 @@ fn designs(model: &Model) -> Vec<(&'static str, DesignPoint)> {
                     actuator: Some(i),
                     amplitude: 10.0,
                     frequency: 10_000.0,
+                    relative_bandwidth: None,
                 },
             ));
         }

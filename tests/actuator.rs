@@ -421,6 +421,7 @@ fn the_simulation_steps_the_random_drive() {
         actuator: Some(index),
         amplitude: 10.0,
         frequency: 10_000.0,
+        relative_bandwidth: None,
     };
     let (system, _) = model.system_at(&design, 0);
     let mut settings = model.settings.clone();

@@ -96,6 +96,7 @@ fn the_papers_rail_dither_quenches_the_squeal_band() {
             actuator: Some(rail),
             amplitude: 10.0,
             frequency: 10_000.0,
+            relative_bandwidth: None,
         },
         squeal,
     );
@@ -130,6 +131,7 @@ fn a_patch_seed_lands_in_the_sideband_valley_of_the_unstable_4_0_mode() {
         actuator: Some(patches),
         amplitude,
         frequency: seed,
+        relative_bandwidth: None,
     });
     assert!(outcome.state.is_physical(), "{}", outcome.state.describe());
     // The squeal's peak at the fixed receiver: without the dither's own tone, which the case
@@ -162,6 +164,7 @@ fn the_tone_audibility_limit_is_a_constraint_of_the_search() {
         actuator: Some(stack),
         amplitude: 10.0,
         frequency: 10_000.0,
+        relative_bandwidth: None,
     };
     for (limit, feasible) in [(10.0, false), (100.0, true)] {
         let mut model = MODEL.clone();

@@ -57,6 +57,7 @@ fn effort_is_the_third_objective_and_is_the_drives_reactive_power() {
         actuator: Some(stack),
         amplitude: v0,
         frequency: f0,
+        relative_bandwidth: None,
     });
     let limits = judged
         .details

@@ -92,6 +92,7 @@ fn each_condition_is_a_plain_evaluation_and_the_objective_is_the_worst() {
         actuator: Some(stack),
         amplitude: 10.0,
         frequency: 10_000.0,
+        relative_bandwidth: None,
     };
     let judged = problem.judge(&point);
     let robust = judged.details.robust.as_ref().expect("robust figures");

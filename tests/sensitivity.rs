@@ -99,6 +99,7 @@ fn paper_design(model: &Model, name: &str) -> Subject {
             actuator: Some(index),
             amplitude: 10.0,
             frequency: 10_000.0,
+            relative_bandwidth: None,
         },
     }
 }
@@ -207,6 +208,7 @@ fn flip_rule() {
             actuator: Some(0),
             amplitude: 1.0,
             frequency: 1.0,
+            relative_bandwidth: None,
         },
     };
     let subjects = vec![Subject::baseline(), design("a"), design("b")];

@@ -250,6 +250,7 @@ fn row_of_one_at_the_contact_equals_the_lumped_stack() {
             actuator: Some(i),
             amplitude,
             frequency,
+            relative_bandwidth: None,
         };
         let (lumped_run, _, lumped) = model.run(&design);
         let (row_run, _, rowed) = on_row.run(&design);
@@ -342,6 +343,7 @@ fn wheel_passing_a_row_is_judged_over_its_positions() {
         actuator: Some(i),
         amplitude: 10.0,
         frequency: 10e3,
+        relative_bandwidth: None,
     };
     let judged = DesignProblem::new(&model).judge(&design);
     let outcome = &judged.details;

@@ -157,6 +157,7 @@ fn a_scenario_shifts_the_wheel_and_a_tracking_drive_follows_it() {
         actuator: Some(entry(name)),
         amplitude: 50.0,
         frequency: 1783.0,
+        relative_bandwidth: None,
     };
     let tracked = varied.driven(&design("wheel-patches-tracked"));
     assert!((tracked.frequency - 1783.0 * 0.99 * (1.0 + 2e-4)).abs() < 1e-9);

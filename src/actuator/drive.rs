@@ -165,6 +165,7 @@ impl Drive {
                 relative_bandwidth,
                 components,
                 seed,
+                ..
             } => Drive::Random(RandomDither::new(
                 bias,
                 amplitude,

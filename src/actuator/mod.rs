@@ -156,11 +156,50 @@ impl Actuator {
     /// The drive for amplitude V0 (V) and frequency f0 (Hz), at the entry's bias and in its
     /// signal form.
     pub fn drive(&self, amplitude: f64, frequency: f64) -> Drive {
+        self.drive_with(amplitude, frequency, None)
+    }
+
+    /// The drive as [`Actuator::drive`], a band-limited random drive with the relative
+    /// band width `relative_bandwidth` where it is given (a design variable).
+    pub fn drive_with(
+        &self,
+        amplitude: f64,
+        frequency: f64,
+        relative_bandwidth: Option<f64>,
+    ) -> Drive {
         let kind = match self {
             Actuator::WheelPatches(p) => &p.drive,
             Actuator::RailStack(s) => &s.drive,
         };
-        Drive::new(kind, self.bias(), amplitude, frequency)
+        match (kind, relative_bandwidth) {
+            (DriveInput::Random { components, seed, .. }, Some(width)) => Drive::new(
+                &DriveInput::Random {
+                    relative_bandwidth: width,
+                    bandwidth_range: None,
+                    components: *components,
+                    seed: *seed,
+                },
+                self.bias(),
+                amplitude,
+                frequency,
+            ),
+            _ => Drive::new(kind, self.bias(), amplitude, frequency),
+        }
+    }
+
+    /// The range of the random drive's relative band width searched, where the entry makes
+    /// it a design variable (`drive.bandwidth_range`).
+    pub fn bandwidth_range(&self) -> Option<[f64; 2]> {
+        let kind = match self {
+            Actuator::WheelPatches(p) => &p.drive,
+            Actuator::RailStack(s) => &s.drive,
+        };
+        match kind {
+            DriveInput::Random {
+                bandwidth_range, ..
+            } => *bandwidth_range,
+            _ => None,
+        }
     }
 }
 

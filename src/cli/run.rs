@@ -83,6 +83,7 @@ fn sweeps(model: &Model) -> Vec<Sweep> {
                 actuator: Some(a),
                 amplitude: v,
                 frequency: f,
+                relative_bandwidth: None,
             })
         })
         .collect();
@@ -420,6 +421,9 @@ pub fn run(args: &Args, quiet: bool, verbose: u8) -> Result<(), CliError> {
             &args.sensitivity,
             quiet,
         )?;
+        if !args.sensitivity.no_sensitivity {
+            data.quench_margins = quench_margins(&model, &studied, quiet)?;
+        }
         data.warnings.extend(louder_than_no_control(&data));
         for w in &model.wheel.warnings {
             data.warnings.push(Warning {
@@ -553,4 +557,41 @@ fn louder_than_no_control(data: &ReportData) -> Vec<Warning> {
             })
         })
         .collect()
+}
+
+/// Points of the quench-margin scan of each input.
+const MARGIN_POINTS: usize = 9;
+
+/// The quench margins of the studied designs along the wheel's frequency shift and the
+/// speed: over the problem's `[robust.uncertain]` ranges where it gives them, else over the
+/// sensitivity study's default ranges.
+fn quench_margins(
+    model: &Model,
+    designs: &[(String, DesignPoint)],
+    quiet: bool,
+) -> Result<Vec<dither_opt::sensitivity::QuenchMargin>, CliError> {
+    use dither_opt::sensitivity::{Factor, FactorKind};
+    let uncertain = model.loaded.problem.robust.uncertain.as_ref();
+    let factors: Vec<(FactorKind, f64, f64)> = [FactorKind::WheelFrequencyShift, FactorKind::SpeedKmh]
+        .into_iter()
+        .map(|kind| {
+            let given = uncertain
+                .and_then(|u| u.ranges().into_iter().find(|r| r.key == kind.key()))
+                .map(|r| (r.min, r.max));
+            let (low, high) = given.unwrap_or_else(|| {
+                let f = Factor::with_default_range(kind, model);
+                (f.low, f.high)
+            });
+            (kind, low, high)
+        })
+        .collect();
+    if !quiet {
+        eprintln!(
+            "quench margins of {} design(s) along {} input(s)...",
+            designs.len(),
+            factors.len()
+        );
+    }
+    dither_opt::sensitivity::quench_margins(model, designs, &factors, MARGIN_POINTS)
+        .map_err(failure)
 }

@@ -57,6 +57,7 @@ pub fn paper_designs(model: &Model) -> Vec<Subject> {
                     actuator: Some(i),
                     amplitude: v0,
                     frequency: f0,
+                    relative_bandwidth: None,
                 },
             }
         })
@@ -86,6 +87,7 @@ fn run_designs(model: &Model, dir: &Path) -> Result<(Vec<Subject>, Vec<Recommend
                 actuator: Some(index),
                 amplitude: v0,
                 frequency: f0,
+                relative_bandwidth: None,
             },
         });
     }

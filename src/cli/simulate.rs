@@ -147,6 +147,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                     actuator: Some(index),
                     amplitude: args.amplitude,
                     frequency: args.frequency,
+                    relative_bandwidth: None,
                 },
             ))
         }

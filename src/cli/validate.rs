@@ -88,6 +88,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         actuator: a,
         amplitude: 10.0,
         frequency: 10_000.0,
+        relative_bandwidth: None,
     };
     let designs = [
         ("baseline", DesignPoint::BASELINE),
@@ -136,6 +137,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 actuator: Some(a),
                 amplitude: v,
                 frequency: f,
+                relative_bandwidth: None,
             });
             let level = if o.state.is_physical() {
                 let without = o

@@ -291,6 +291,7 @@ impl<'a> DesignProblem<'a> {
             actuator: self.entries.get(design.category).copied(),
             amplitude: design.x[0],
             frequency: design.x[1],
+            relative_bandwidth: design.x.get(2).copied(),
         }
     }
 }
@@ -323,15 +324,31 @@ impl Evaluator for DesignProblem<'_> {
                     })
                     .collect();
                 let amplitude = d.amplitude_range(a.actuator.name());
-                let mut category = Category::with_bounds(
-                    a.actuator.name(),
-                    &[
-                        ("amplitude_v", amplitude[0], amplitude[1]),
-                        ("frequency_hz", d.frequency_hz[0], d.frequency_hz[1]),
-                    ],
-                );
-                category.linear_constraints = linear;
+                let mut bounds = vec![
+                    ("amplitude_v", amplitude[0], amplitude[1]),
+                    ("frequency_hz", d.frequency_hz[0], d.frequency_hz[1]),
+                ];
+                let bandwidth = a.actuator.bandwidth_range();
+                if let Some([low, high]) = bandwidth {
+                    bounds.push(("relative_bandwidth", low, high));
+                }
+                let mut category = Category::with_bounds(a.actuator.name(), &bounds);
+                let zero = vec![0.0; bounds.len() - 2];
+                category.linear_constraints = linear
+                    .into_iter()
+                    .map(|mut row| {
+                        row.coefficients.extend_from_slice(&zero);
+                        row
+                    })
+                    .collect();
                 category.seed_points = seed_points(amplitude, &seeds[c]);
+                if let Some([low, high]) = bandwidth {
+                    // Each seed at the geometric middle of the band widths.
+                    let middle = (low * high).sqrt();
+                    for point in &mut category.seed_points {
+                        point.push(middle);
+                    }
+                }
                 category
             })
             .collect()

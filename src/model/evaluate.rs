@@ -23,6 +23,10 @@ pub struct DesignPoint {
     pub amplitude: f64,
     /// Dither frequency f0, Hz.
     pub frequency: f64,
+    /// Band width of a band-limited random drive relative to f0, dimensionless, where it is
+    /// a design variable (the entry's `bandwidth_range`); `None`: the entry's own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub relative_bandwidth: Option<f64>,
 }
 
 impl DesignPoint {
@@ -31,6 +35,7 @@ impl DesignPoint {
         actuator: None,
         amplitude: 0.0,
         frequency: 0.0,
+        relative_bandwidth: None,
     };
 }
 
@@ -241,7 +246,7 @@ impl Model {
                         wheel_oscillators(&a.wheel, &a.wheel_input_per_volt),
                         track_oscillators(track, a.rail_force_per_volt_at(design.frequency)),
                         design.amplitude,
-                        drive_tones(&a.actuator.drive(design.amplitude, design.frequency)),
+                        drive_tones(&a.actuator.drive_with(design.amplitude, design.frequency, design.relative_bandwidth)),
                     )
                 }
                 None => (
@@ -283,7 +288,7 @@ impl Model {
         }
         let relative_bandwidth = entry
             .actuator
-            .drive(design.amplitude, design.frequency)
+            .drive_with(design.amplitude, design.frequency, design.relative_bandwidth)
             .relative_bandwidth();
         Some(DitherBand {
             frequency_hz: design.frequency,
@@ -469,7 +474,7 @@ impl Model {
         rail_displacement: &[f64],
         static_rail_displacement: f64,
     ) -> LimitReport {
-        let drive = actuator.actuator.drive(design.amplitude, design.frequency);
+        let drive = actuator.actuator.drive_with(design.amplitude, design.frequency, design.relative_bandwidth);
         let voltage: Vec<f64> = out.window.time.iter().map(|&t| drive.voltage(t)).collect();
         limits::evaluate(
             &actuator.actuator,

@@ -52,6 +52,7 @@ pub fn resonance_frequencies(
         actuator: Some(entry),
         amplitude: 1.0,
         frequency: 0.5 * (band[0] + band[1]),
+        relative_bandwidth: None,
     };
     let system = model.system(&design);
     let report = crate::sim::stability::analyse(&system, &model.contact.friction);

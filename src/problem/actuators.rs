@@ -344,6 +344,11 @@ pub enum DriveInput {
     Random {
         /// Band width relative to f0, dimensionless (e.g. 0.2 for +-10 %).
         relative_bandwidth: f64,
+        /// Range [min, max] of the relative band width searched: the band width becomes a
+        /// design variable beside V0 and f0 (`relative_bandwidth` is then only the start's
+        /// seed value). Default: none, the band width fixed.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        bandwidth_range: Option<[f64; 2]>,
         /// Number of tones. Default 32.
         #[serde(default = "default_components")]
         components: u32,
@@ -423,10 +428,21 @@ fn validate_drive(v: &mut Validator, drive: &DriveInput) {
     if let DriveInput::Random {
         relative_bandwidth,
         components,
+        bandwidth_range,
         ..
     } = drive
     {
         v.section("drive", |v| {
+            if let Some([low, high]) = bandwidth_range {
+                v.increasing_range("bandwidth_range", *low, *high, "(relative)");
+                if !(*low > 0.0 && *high < 2.0) {
+                    v.fail(
+                        "bandwidth_range",
+                        "relative band widths within (0, 2)",
+                        format!("[{low}, {high}]"),
+                    );
+                }
+            }
             if v.finite("relative_bandwidth", *relative_bandwidth, "(dimensionless)")
                 && !(*relative_bandwidth > 0.0 && *relative_bandwidth < 2.0)
             {

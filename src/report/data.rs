@@ -52,6 +52,10 @@ pub struct ReportData {
     /// The one-at-a-time study of the baseline and the recommended designs; when
     /// present the report shows it (tables, flags, tornado) instead of `sensitivity`.
     pub sensitivity_study: Option<SensitivityRecord>,
+    /// Quench margins of the recommended designs along the inputs that move a quench valley
+    /// ([`crate::sensitivity::QuenchMargin`]).
+    #[serde(default)]
+    pub quench_margins: Vec<crate::sensitivity::QuenchMargin>,
     /// Radiated pressure time series to write as WAV files. Not stored in
     /// `report-data.json` (too large); a rebuilt report keeps the WAV files and the
     /// [`ReportData::audio_summary`] of the run that wrote them.

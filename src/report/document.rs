@@ -405,6 +405,18 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
         }
         None => b.push(missing("sensitivity table")),
     }
+    if !data.quench_margins.is_empty() {
+        b.push(h(3, "Quench margins"));
+        b.push(p(
+            "Each input scanned over its range on an even grid (the nominal added), the \
+             others at the problem's values: the contiguous range around the nominal in which \
+             the design leaves no squeal tone at the receiver (its edges lie within one grid \
+             step outside the ends given).",
+        ));
+        b.push(Block::List(
+            data.quench_margins.iter().map(|m| m.sentence()).collect(),
+        ));
+    }
 
     b.push(h(2, "Optimiser convergence"));
     match figure_block(figures, "convergence") {

@@ -20,9 +20,11 @@
 //! ```
 
 mod factors;
+mod margin;
 mod study;
 
 pub use factors::{Factor, FactorKind, Side};
+pub use margin::{quench_margins, scan_values, QuenchMargin};
 pub use study::{
     best_at_nominal, evaluation_count, flips, run, FactorRow, Flip, Objective, Outcome,
     Recommended, SensitivityStudy, Subject,
