@@ -57,6 +57,9 @@ pub struct KnownOptima {
     pub designs: Vec<KnownDesign>,
 }
 
+/// Table 7's "maximum elongation 3 mm", read as the free stroke at the top of 0-100 V, m.
+const LITERAL_FREE_STROKE: f64 = 3.0e-3;
+
 /// A labelled run: label, outcome, and the peak (dB, Hz) below 4 kHz.
 type LabelledRun = (String, DesignOutcome, Option<(f64, f64)>);
 
@@ -104,6 +107,24 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         })
         .collect();
     let (base, rail_o, wheel_o) = (&runs[0], &runs[1], &runs[2]);
+    // The paper's rail dither with Table 7's "maximum elongation 3 mm" read as the free
+    // stroke at 100 V: the same model with that stroke per volt (the track does not depend
+    // on it), beside the layers' stroke the case study uses.
+    let literal = rail.map(|i| {
+        let mut what_if = model.clone();
+        let a = &mut what_if.actuators[i];
+        if let dither_opt::actuator::Actuator::RailStack(stack) = &mut a.actuator {
+            let stroke_per_volt = LITERAL_FREE_STROKE / stack.voltage_range[1];
+            a.rail_force_per_volt = stack.stiffness() * stroke_per_volt;
+            stack.stroke_per_volt = stroke_per_volt;
+        }
+        let outcome = what_if.evaluate(&paper_design(rail));
+        let stroke = match &model.actuators[i].actuator {
+            dither_opt::actuator::Actuator::RailStack(s) => s.free_stroke_per_volt() * s.voltage_range[1],
+            _ => f64::NAN,
+        };
+        (stroke, outcome)
+    });
     let m = |o: &DesignOutcome| o.metrics.clone();
     let stability = model.stability();
     let two_zero_index = model.wheel.modes.iter().position(|w| {
@@ -308,6 +329,23 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             reason: "the stack shakes the rail at f0 and the rail radiates it (a line source, the section's radiation efficiency and the track's decay rate); the wheel radiates the dither tone too. Counted, the listener hears the dither tone, not a quieter curve".into(),
         },
         ValidationRow {
+            item: "Rail dither V0 = 10 V, f0 = 10 kHz with Table 7's 3 mm read as the free stroke (n_p d33 = 3e-5 m/V)".into(),
+            paper: "85 dB (the squeal, below 4 kHz)".into(),
+            tool: literal.as_ref().map_or("-".into(), |(stroke, o)| format!(
+                "{}; dither/sliding velocity {:.2} (with the layers' {:.3} mm stroke the case study uses: {:.2}); limits {}",
+                heard_text(o),
+                o.limits.as_ref().map_or(f64::NAN, |l| l.dither_velocity_ratio),
+                stroke * 1e3,
+                rail_o.1.limits.as_ref().map_or(f64::NAN, |l| l.dither_velocity_ratio),
+                o.limits.as_ref().map_or("-".into(), |l| if l.feasible { "held".to_string() } else { format!("exceeded (worst margin {:.2})", l.worst_margin) })
+            )),
+            verdict: match (base.1.listener.as_ref(), literal.as_ref().and_then(|(_, o)| o.listener.as_ref())) {
+                (Some(b), Some(d)) => format!("{:+.1} dB against no control (L_pAFmax)", d.passby.l_pafmax_db - b.passby.l_pafmax_db),
+                _ => "-".into(),
+            },
+            reason: "a stack of 244 mm stroking 3 mm is 1.2 % strain, ten times what PZT reaches, with a 162 kN blocked force (330 MPa on the 25 mm section); shown beside the consistent stroke because every rail result of the paper scales with it".into(),
+        },
+        ValidationRow {
             item: "Wheel dither V0 = 10 V, f0 = 10 kHz, heard over a pass-by".into(),
             paper: "peak more than 35 dB down".into(),
             tool: heard_text(&wheel_o.1),
@@ -362,7 +400,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             paper: "below 3 mm".into(),
             tool: rail_o.1.limits.as_ref().and_then(|l| l.elongation_peak.zip(l.elongation_limit)).map_or("-".into(), |(p, lim)| format!("{:.3} mm of {:.1} mm", p * 1e3, lim * 1e3)),
             verdict: rail_o.1.limits.as_ref().map_or("-".into(), |l| if l.feasible { "agree".into() } else { "differ".into() }),
-            reason: "peak rail lateral displacement at the stack plus the static offset of the 50 V bias (Table 7 literal free stroke, see the actuator entry)".into(),
+            reason: "peak rail lateral displacement at the stack plus the static offset of the 50 V bias (the layers' free stroke, see the actuator entry); the limits also hold the stack's self-heating and the amplifier's current at f0".into(),
         },
         ValidationRow {
             item: "Wheel dither V0 = 10 V, f0 = 10 kHz: peak reduction (Fig 15)".into(),
@@ -409,7 +447,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         ("wheel transverse profile radius infinite (conical tread); rail head radius 300 mm".into(), "EN 13674-1 (60E1)".into()),
         ("receiver 7.5 m from the track centre, 1.5 m above the rail head, opposite the wheel".into(), "paper Sec 2 / Fig 1; ISO 3095".into()),
         ("Table 6 per rail seat, viscous; rail loss factor 0.02; lateral model: bending + torsion".into(), "track section of the problem file".into()),
-        ("stack free stroke 3 mm at 100 V (Table 7 literal) and 50 V bias".into(), "actuator entry of the problem file".into()),
+        ("stack free stroke from its layers, (244 mm / 0.1 mm) x 500 pm/V x 100 V = 0.122 mm, 50 V bias; the stack a distributed rod (quarter-wave resonance 1.9 kHz); Table 7's 3 mm read as the free stroke is shown beside it".into(), "actuator entry of the problem file".into()),
         ("patches: 4 at 90 deg wired +,-,+,- on the web between r = 0.222 and 0.385 m, web 25 mm".into(), "actuator entry of the problem file".into()),
         ("Eq 1 damping values read as damping ratios".into(), "MODEL.md Sec 4".into()),
         ("analysis band 50 Hz - 20 kHz so that the dither tone counts".into(), "radiation section of the problem file".into()),
