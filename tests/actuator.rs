@@ -273,6 +273,7 @@ fn patch_field_limits() {
 fn random_dither_is_seeded_and_bounded() {
     let kind = DriveInput::Random {
         relative_bandwidth: 0.2,
+        bandwidth_range: None,
         components: 16,
         seed: 7,
     };

@@ -25,6 +25,7 @@ mod run_outputs;
 mod sensitivity;
 mod sim_convergence;
 mod sim_reference;
+mod stack_rod;
 mod stack_row;
 mod track_case_study;
 mod track_fit;

@@ -363,6 +363,7 @@ fn a_random_dither_band_is_told_apart_as_a_whole() {
     let drive = dither_opt::actuator::Drive::new(
         &dither_opt::problem::actuators::DriveInput::Random {
             relative_bandwidth: 0.2,
+            bandwidth_range: None,
             components: 9,
             seed: 1,
         },
