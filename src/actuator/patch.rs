@@ -128,7 +128,50 @@ pub struct PatchSet {
     pub bias: f64,
     /// Form of the dither signal.
     pub drive: DriveInput,
+    /// Share of the perfectly bonded moment the adhesive passes on, dimensionless
+    /// ([`shear_lag_factor`]; 1 for a perfect bond).
+    #[serde(default = "perfect_bond")]
+    pub bond_factor: f64,
 }
+
+fn perfect_bond() -> f64 {
+    1.0
+}
+
+/// The shear lag of a bonded patch (Crawley and de Luis 1987, AIAA J 25(10), Eqs 9-14): a
+/// bond of thickness t_b and shear modulus G_b passes the patch's strain to the web over
+/// a length 1/Gamma at each end,
+///
+/// ```text
+/// Gamma^2 = G_b / (t_b E_p t_p) (psi + alpha) / psi,   psi = E_w t_w / (E_p t_p), alpha = 6
+/// ```
+///
+/// (alpha = 6 for bending), and the force the patch exerts at its centre, which is the end
+/// force of the pin-force model, is the perfect bond's times 1 - 1 / cosh(Gamma l / 2) for a
+/// patch of length l. A bond of 0.1 mm of a 1 GPa epoxy under the case study's patches
+/// passes all of it (Gamma l / 2 > 10); a soft or thick bond does not.
+pub fn shear_lag_factor(
+    bond_thickness: f64,
+    bond_shear_modulus: f64,
+    patch_modulus: f64,
+    patch_thickness: f64,
+    web_modulus: f64,
+    web_thickness: f64,
+    length: f64,
+) -> f64 {
+    let psi = web_modulus * web_thickness / (patch_modulus * patch_thickness);
+    let gamma = (bond_shear_modulus / (bond_thickness * patch_modulus * patch_thickness)
+        * (psi + 6.0)
+        / psi)
+        .sqrt();
+    let half = 0.5 * gamma * length;
+    // 1 / cosh overflows to 0 gracefully for long patches.
+    1.0 - 1.0 / half.cosh()
+}
+
+/// Young's modulus of the wheel steel under the patches for the shear lag, Pa (the paper's
+/// Table 3 wheel material).
+pub const WEB_MODULUS: f64 = 200e9;
 
 impl PatchSet {
     /// Builds a patch set from its catalogue entry.
@@ -156,6 +199,19 @@ impl PatchSet {
             .map(|(angle, polarity)| Patch { angle, polarity })
             .collect();
         let [v_min, v_max] = input.voltage_range;
+        let modulus = modulus_from_compliance(input.material.s11);
+        let bond_factor = match (input.bond_thickness, input.bond_shear_modulus) {
+            (Some(t), Some(g)) => shear_lag_factor(
+                t,
+                g,
+                modulus,
+                input.thickness,
+                WEB_MODULUS,
+                input.web_thickness,
+                input.outer_radius - input.inner_radius,
+            ),
+            _ => 1.0,
+        };
         Ok(Self {
             name: input.name.clone(),
             inner_radius: input.inner_radius,
@@ -165,7 +221,7 @@ impl PatchSet {
             web_thickness: input.web_thickness,
             patches,
             d31: input.material.d31,
-            modulus: modulus_from_compliance(input.material.s11),
+            modulus,
             relative_permittivity: input.material.relative_permittivity,
             density: input.material.density,
             field_limits: FieldLimits {
@@ -175,6 +231,7 @@ impl PatchSet {
             voltage_range: input.voltage_range,
             bias: input.bias.unwrap_or(0.5 * (v_min + v_max)),
             drive: input.drive.clone(),
+            bond_factor,
         })
     }
 
@@ -188,9 +245,14 @@ impl PatchSet {
         self.width * self.length()
     }
 
-    /// K_a = b_p d31 E_p (t_p + t_w), the end moment per volt of one patch, N m/V (Eq 17).
+    /// K_a = b_p d31 E_p (t_p + t_w), the end moment per volt of one patch, N m/V (Eq 17),
+    /// times the bond's shear-lag factor (1 for a perfect bond, as in the paper).
     pub fn moment_per_volt(&self) -> f64 {
-        self.width * self.d31 * self.modulus * (self.thickness + self.web_thickness)
+        self.bond_factor
+            * self.width
+            * self.d31
+            * self.modulus
+            * (self.thickness + self.web_thickness)
     }
 
     /// sum_i p_i cos(n (theta_i + rotation_angle)): the circumferential factor of Eq 16 for
@@ -315,4 +377,23 @@ pub fn angular_speed(speed: f64, rolling_radius: f64) -> f64 {
 /// n Omega / (2 pi).
 pub fn modulation_frequency(nodal_diameters: u32, angular_speed: f64) -> f64 {
     f64::from(nodal_diameters) * angular_speed / std::f64::consts::TAU
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Crawley and de Luis 1987: a perfect bond (G_b / t_b large) passes the whole moment,
+    /// a vanishing one nothing; for Gamma l / 2 = 1, 1 - 1/cosh(1) = 0.3519.
+    #[test]
+    fn shear_lag_limits_and_a_closed_form_point() {
+        let (ep, tp, ew, tw, l) = (61e9, 5e-4, 200e9, 0.025, 0.163);
+        assert!((shear_lag_factor(1e-4, 1e9, ep, tp, ew, tw, l) - 1.0).abs() < 1e-12);
+        assert!(shear_lag_factor(1e-4, 1e-3, ep, tp, ew, tw, l) < 1e-6);
+        let psi = ew * tw / (ep * tp);
+        // G_b chosen so that Gamma l / 2 = 1.
+        let g = (2.0 / l).powi(2) * 1e-4 * ep * tp * psi / (psi + 6.0);
+        let f = shear_lag_factor(1e-4, g, ep, tp, ew, tw, l);
+        assert!((f - (1.0 - 1.0 / 1f64.cosh())).abs() < 1e-12, "{f}");
+    }
 }

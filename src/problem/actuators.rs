@@ -70,6 +70,14 @@ pub struct PatchSetInput {
     pub thickness: f64,
     /// Wheel web thickness t_w under the patch, m (Eq 17).
     pub web_thickness: f64,
+    /// Thickness of the adhesive layer, m. With `bond_shear_modulus`, the moment of Eq 17 is
+    /// reduced by the bond's shear lag ([`crate::actuator::patch::shear_lag_factor`]).
+    /// Default: a perfect bond (the paper's pin-force model).
+    #[serde(default)]
+    pub bond_thickness: Option<f64>,
+    /// Shear modulus of the adhesive, Pa (structural epoxies 0.5-2 GPa).
+    #[serde(default)]
+    pub bond_shear_modulus: Option<f64>,
     /// Angular positions of the patch centres, degrees, measured from the contact in the
     /// direction of rotation.
     pub angles: PatchAngles,
@@ -495,6 +503,23 @@ impl PatchSetInput {
             if let Some(bad) = pol.iter().find(|p| **p != 1.0 && **p != -1.0) {
                 v.fail("polarities", "+1 or -1 for every patch", bad);
             }
+        }
+        match (self.bond_thickness, self.bond_shear_modulus) {
+            (Some(t), Some(g)) => {
+                v.positive("bond_thickness", t, "m");
+                v.positive("bond_shear_modulus", g, "Pa");
+            }
+            (Some(_), None) => v.fail(
+                "bond_shear_modulus",
+                "the adhesive's shear modulus in Pa with bond_thickness",
+                "nothing",
+            ),
+            (None, Some(_)) => v.fail(
+                "bond_thickness",
+                "the adhesive's thickness in m with bond_shear_modulus",
+                "nothing",
+            ),
+            (None, None) => {}
         }
         validate_voltages(v, self.voltage_range, self.bias);
         validate_drive(v, &self.drive);
