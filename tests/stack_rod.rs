@@ -56,7 +56,10 @@ fn free_stroke_and_blocked_force_at_low_frequency() {
     let free = rod.free_head_displacement_per_volt(1.0, per_volt).norm() * 100.0;
     assert!((free / 0.122e-3 - 1.0).abs() < 1e-6, "{free}");
     let blocked = stack.blocked_force(100.0) * stack.drive_gain(1.0);
-    assert!((blocked / (54e6 * 0.122e-3) - 1.0).abs() < 2.1e-4, "{blocked}");
+    assert!(
+        (blocked / (54e6 * 0.122e-3) - 1.0).abs() < 2.1e-4,
+        "{blocked}"
+    );
 }
 
 /// Dielectric heating P = omega C V0^2 tan(delta) / 2 over h pi D L, with C = eps33 A n_p / t
@@ -81,8 +84,8 @@ fn self_heating_at_the_papers_drive() {
 #[test]
 fn the_rod_in_the_track_is_a_spring_below_and_nothing_at_its_resonance() {
     let loaded = LoadedProblem::case_study().expect("case study");
-    let track = TrackModel::build(&loaded.problem.track, None, [50.0, 20_000.0], None)
-        .expect("track");
+    let track =
+        TrackModel::build(&loaded.problem.track, None, [50.0, 20_000.0], None).expect("track");
     let bare = &track.lateral_receptance_without_spring;
     let rod = case_stack().rod.expect("rod");
     let with_rod = bare.with_grounded_impedance(|f| rod.head_dynamic_stiffness(f));

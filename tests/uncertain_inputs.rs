@@ -163,5 +163,8 @@ fn a_scenario_shifts_the_wheel_and_a_tracking_drive_follows_it() {
     assert!((tracked.frequency - 1783.0 * 0.99 * (1.0 + 2e-4)).abs() < 1e-9);
     assert_eq!(varied.driven(&design("wheel-patches")).frequency, 1783.0);
     // On the problem's own wheel the tracking drive is at f0.
-    assert_eq!(model.driven(&design("wheel-patches-tracked")).frequency, 1783.0);
+    assert_eq!(
+        model.driven(&design("wheel-patches-tracked")).frequency,
+        1783.0
+    );
 }

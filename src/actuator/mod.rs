@@ -172,7 +172,12 @@ impl Actuator {
             Actuator::RailStack(s) => &s.drive,
         };
         match (kind, relative_bandwidth) {
-            (DriveInput::Random { components, seed, .. }, Some(width)) => Drive::new(
+            (
+                DriveInput::Random {
+                    components, seed, ..
+                },
+                Some(width),
+            ) => Drive::new(
                 &DriveInput::Random {
                     relative_bandwidth: width,
                     bandwidth_range: None,

@@ -330,8 +330,12 @@ impl StackSet {
     /// Steady temperature rise from dielectric loss at amplitude V0 (V) and f0 (Hz), K:
     /// omega C V0^2 tan delta / 2 over h pi D L (the side surface).
     pub fn temperature_rise(&self, amplitude: f64, frequency_hz: f64) -> f64 {
-        let power =
-            stack_rod::dielectric_loss_power(frequency_hz, self.capacitance, amplitude, self.loss_tangent);
+        let power = stack_rod::dielectric_loss_power(
+            frequency_hz,
+            self.capacitance,
+            amplitude,
+            self.loss_tangent,
+        );
         let diameter = (4.0 * self.area / std::f64::consts::PI).sqrt();
         stack_rod::temperature_rise(
             power,

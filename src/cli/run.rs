@@ -572,19 +572,20 @@ fn quench_margins(
 ) -> Result<Vec<dither_opt::sensitivity::QuenchMargin>, CliError> {
     use dither_opt::sensitivity::{Factor, FactorKind};
     let uncertain = model.loaded.problem.robust.uncertain.as_ref();
-    let factors: Vec<(FactorKind, f64, f64)> = [FactorKind::WheelFrequencyShift, FactorKind::SpeedKmh]
-        .into_iter()
-        .map(|kind| {
-            let given = uncertain
-                .and_then(|u| u.ranges().into_iter().find(|r| r.key == kind.key()))
-                .map(|r| (r.min, r.max));
-            let (low, high) = given.unwrap_or_else(|| {
-                let f = Factor::with_default_range(kind, model);
-                (f.low, f.high)
-            });
-            (kind, low, high)
-        })
-        .collect();
+    let factors: Vec<(FactorKind, f64, f64)> =
+        [FactorKind::WheelFrequencyShift, FactorKind::SpeedKmh]
+            .into_iter()
+            .map(|kind| {
+                let given = uncertain
+                    .and_then(|u| u.ranges().into_iter().find(|r| r.key == kind.key()))
+                    .map(|r| (r.min, r.max));
+                let (low, high) = given.unwrap_or_else(|| {
+                    let f = Factor::with_default_range(kind, model);
+                    (f.low, f.high)
+                });
+                (kind, low, high)
+            })
+            .collect();
     if !quiet {
         eprintln!(
             "quench margins of {} design(s) along {} input(s)...",

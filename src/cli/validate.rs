@@ -120,7 +120,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
         let outcome = what_if.evaluate(&paper_design(rail));
         let stroke = match &model.actuators[i].actuator {
-            dither_opt::actuator::Actuator::RailStack(s) => s.free_stroke_per_volt() * s.voltage_range[1],
+            dither_opt::actuator::Actuator::RailStack(s) => {
+                s.free_stroke_per_volt() * s.voltage_range[1]
+            }
             _ => f64::NAN,
         };
         (stroke, outcome)

@@ -246,7 +246,11 @@ impl Model {
                         wheel_oscillators(&a.wheel, &a.wheel_input_per_volt),
                         track_oscillators(track, a.rail_force_per_volt_at(design.frequency)),
                         design.amplitude,
-                        drive_tones(&a.actuator.drive_with(design.amplitude, design.frequency, design.relative_bandwidth)),
+                        drive_tones(&a.actuator.drive_with(
+                            design.amplitude,
+                            design.frequency,
+                            design.relative_bandwidth,
+                        )),
                     )
                 }
                 None => (
@@ -288,7 +292,11 @@ impl Model {
         }
         let relative_bandwidth = entry
             .actuator
-            .drive_with(design.amplitude, design.frequency, design.relative_bandwidth)
+            .drive_with(
+                design.amplitude,
+                design.frequency,
+                design.relative_bandwidth,
+            )
             .relative_bandwidth();
         Some(DitherBand {
             frequency_hz: design.frequency,
@@ -474,7 +482,11 @@ impl Model {
         rail_displacement: &[f64],
         static_rail_displacement: f64,
     ) -> LimitReport {
-        let drive = actuator.actuator.drive_with(design.amplitude, design.frequency, design.relative_bandwidth);
+        let drive = actuator.actuator.drive_with(
+            design.amplitude,
+            design.frequency,
+            design.relative_bandwidth,
+        );
         let voltage: Vec<f64> = out.window.time.iter().map(|&t| drive.voltage(t)).collect();
         limits::evaluate(
             &actuator.actuator,

@@ -105,13 +105,29 @@ impl UncertainRange {
 impl UncertainInput {
     fn keyed(&self) -> [(&'static str, &Option<Vec<f64>>, &'static str); 11] {
         [
-            ("wheel_frequency_shift", &self.wheel_frequency_shift, "(relative)"),
-            ("wheel_damping_factor", &self.wheel_damping_factor, "(factor)"),
+            (
+                "wheel_frequency_shift",
+                &self.wheel_frequency_shift,
+                "(relative)",
+            ),
+            (
+                "wheel_damping_factor",
+                &self.wheel_damping_factor,
+                "(factor)",
+            ),
             ("speed_kmh", &self.speed_kmh, "km/h"),
             ("normal_force", &self.normal_force, "N"),
-            ("lateral_creepage", &self.lateral_creepage, "(dimensionless)"),
+            (
+                "lateral_creepage",
+                &self.lateral_creepage,
+                "(dimensionless)",
+            ),
             ("mu_static", &self.mu_static, "(dimensionless)"),
-            ("shear_strength_factor", &self.shear_strength_factor, "(factor)"),
+            (
+                "shear_strength_factor",
+                &self.shear_strength_factor,
+                "(factor)",
+            ),
             ("memory_time_factor", &self.memory_time_factor, "(factor)"),
             ("tracking_error", &self.tracking_error, "(relative)"),
             ("receiver_distance", &self.receiver_distance, "m"),
@@ -256,7 +272,10 @@ mod tests {
                 strata[d][((u * 8.0).floor() as usize).min(7)] += 1;
             }
         }
-        assert!(strata.iter().all(|s| s.iter().all(|&n| n == 1)), "{strata:?}");
+        assert!(
+            strata.iter().all(|s| s.iter().all(|&n| n == 1)),
+            "{strata:?}"
+        );
     }
 
     #[test]

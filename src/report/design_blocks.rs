@@ -64,7 +64,11 @@ pub(super) fn robust_blocks(r: &crate::model::RobustFigures, explain: bool, out:
 /// leaves no squeal tone at the receiver, and where it does not.
 pub fn quench_share(r: &crate::model::RobustFigures) -> String {
     let n = r.conditions.len();
-    let quenched = r.conditions.iter().filter(|c| c.squeals == Some(false)).count();
+    let quenched = r
+        .conditions
+        .iter()
+        .filter(|c| c.squeals == Some(false))
+        .count();
     let squealing: Vec<&str> = r
         .conditions
         .iter()

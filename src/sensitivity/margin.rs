@@ -181,9 +181,21 @@ mod tests {
         assert_eq!(values, vec![-0.02, -0.01, 0.0, 0.01]);
         let values = scan_values(30.0, 60.0, 45.0, 4);
         assert_eq!(values, vec![30.0, 40.0, 45.0, 50.0, 60.0]);
-        let s = [Some(true), Some(false), Some(false), Some(false), Some(true)];
+        let s = [
+            Some(true),
+            Some(false),
+            Some(false),
+            Some(false),
+            Some(true),
+        ];
         assert_eq!(interval(&values, &s, 45.0), Some([40.0, 50.0]));
-        let s = [Some(false), Some(false), Some(true), Some(false), Some(false)];
+        let s = [
+            Some(false),
+            Some(false),
+            Some(true),
+            Some(false),
+            Some(false),
+        ];
         assert_eq!(interval(&values, &s, 45.0), None);
         let s = [None, Some(false), Some(false), Some(false), Some(false)];
         assert_eq!(interval(&values, &s, 45.0), Some([40.0, 60.0]));
