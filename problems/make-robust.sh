@@ -9,7 +9,7 @@ cd "$(dirname "$0")" || exit 1
     echo '# the paper'"'"'s case study designed for several operating conditions at once.'
     sed -e 's/^name = "paper-r220-freight"/name = "paper-r220-robust"/' \
         -e '/^max_evaluations = /,/^max_wall_time_s/{/^ *#/d}' \
-        -e 's/^max_evaluations = [0-9]* .*/max_evaluations = 120           # designs, each simulated at the 4 conditions: 480 simulations, fewer than the 2700 of the case study, so the search ends before the wall-time cap/' \
+        -e 's/^max_evaluations = [0-9]* .*/max_evaluations = 120           # designs, each simulated at the 4 conditions: 480 simulations, fewer than the 3600 of the case study, so the search ends before the wall-time cap/' \
         -e 's/^description = "Freight wagon, 45 km\/h,/description = "Robust design over 30-60 km\/h and two creepages; freight wagon, 45 km\/h,/' \
         -e '/^# -* robust recommendation/,$d' \
         paper-r220-freight.toml

@@ -421,8 +421,17 @@ pub fn run(args: &Args, quiet: bool, verbose: u8) -> Result<(), CliError> {
             &args.sensitivity,
             quiet,
         )?;
+        data.quench_ranking = from_run::quench_ranking(&result);
         if !args.sensitivity.no_sensitivity {
-            data.quench_margins = quench_margins(&model, &studied, quiet)?;
+            // The studied designs, and the designs that quench in the most conditions.
+            let mut margin_designs = studied.clone();
+            for q in data.quench_ranking.iter().take(MARGIN_RANKED) {
+                let design = result.evaluations[q.index].1.details.design;
+                if !margin_designs.iter().any(|(_, d)| *d == design) {
+                    margin_designs.push((q.design.clone(), design));
+                }
+            }
+            data.quench_margins = quench_margins(&model, &margin_designs, quiet)?;
         }
         data.warnings.extend(louder_than_no_control(&data));
         for w in &model.wheel.warnings {
@@ -511,15 +520,28 @@ pub fn run(args: &Args, quiet: bool, verbose: u8) -> Result<(), CliError> {
 
 fn evaluations_csv(result: &optimise::RunResult<DesignOutcome>) -> String {
     let mut s = String::from(
-        "index,actuator,amplitude_v,frequency_hz,state,peak_spl_db,total_spl_db,feasible,label\n",
+        "index,actuator,amplitude_v,frequency_hz,relative_bandwidth,state,peak_spl_db,total_spl_db,feasible,label,quenched_conditions\n",
     );
     for (i, ((_, e), label)) in result.evaluations.iter().zip(&result.labels).enumerate() {
+        let d = &e.details;
+        // "k/n" of a robust design: the conditions in which it quenches the squeal.
+        let quenched = d.robust.as_ref().map_or(String::new(), |r| {
+            let k = r
+                .conditions
+                .iter()
+                .filter(|c| c.squeals == Some(false))
+                .count();
+            format!("{k}/{}", r.conditions.len())
+        });
         s += &format!(
-            "{i},{},{},{},{},{},{},{},{:?}\n",
-            e.details.actuator,
-            e.details.design.amplitude,
-            e.details.design.frequency,
-            e.details.state.describe(),
+            "{i},{},{},{},{},{},{},{},{},{:?},{quenched}\n",
+            d.actuator,
+            d.design.amplitude,
+            d.design.frequency,
+            d.design
+                .relative_bandwidth
+                .map_or(String::new(), |w| w.to_string()),
+            d.state.describe(),
             e.objectives[0],
             e.objectives[1],
             e.is_feasible(),
@@ -561,6 +583,9 @@ fn louder_than_no_control(data: &ReportData) -> Vec<Warning> {
 
 /// Points of the quench-margin scan of each input.
 const MARGIN_POINTS: usize = 9;
+
+/// Designs of the quench ranking whose margins are scanned beside the studied ones.
+const MARGIN_RANKED: usize = 3;
 
 /// The quench margins of the studied designs along the wheel's frequency shift and the
 /// speed: over the problem's `[robust.uncertain]` ranges where it gives them, else over the

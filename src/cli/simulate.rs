@@ -32,6 +32,10 @@ pub struct Args {
     /// thinned to at most 4000 points).
     #[arg(long)]
     pub full: bool,
+    /// Also judge the baseline and the design over the problem's `[robust]` conditions and
+    /// scenarios, as the search does, and print each condition's figures.
+    #[arg(long)]
+    pub scenarios: bool,
 }
 
 /// The contact signals of a run as CSV (time, wheel velocity, creepage, forces, rail
@@ -153,6 +157,19 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
         None => None,
     };
+    // Over the robust conditions, as the search judges a design.
+    let judged: Vec<(String, dither_opt::model::RobustFigures)> = if args.scenarios {
+        let problem = dither_opt::model::DesignProblem::robust(&model).map_err(failure)?;
+        std::iter::once(&baseline_run)
+            .chain(design_run.as_ref())
+            .filter_map(|sim| {
+                let e = problem.judge(&sim.outcome.design);
+                e.details.robust.map(|r| (sim.label.clone(), r))
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     record.finish(started);
     let dir = args
         .out
@@ -200,14 +217,15 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         "summary.json",
         &super::with_provenance(
             &loaded,
-            serde_json::json!({ "baseline": baseline, "design": design }),
+            serde_json::json!({ "baseline": baseline, "design": design, "conditions": judged }),
         ),
     )
     .map_err(failure)?;
     out.write_json("run.json", &record).map_err(failure)?;
     out.commit().map_err(failure)?;
     if args.json {
-        let value = serde_json::json!({ "baseline": baseline, "design": design });
+        let value =
+            serde_json::json!({ "baseline": baseline, "design": design, "conditions": judged });
         super::print_json(&value)?;
         return Ok(());
     }
@@ -220,6 +238,31 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 b.peak_spl_db - m.peak_spl_db,
                 b.total_spl_db - m.total_spl_db,
                 b.total_spl_dba - m.total_spl_dba
+            );
+        }
+    }
+    for (label, r) in &judged {
+        println!(
+            "{label} over {} conditions: {} {:.1} dB / {:.1} dB; {}",
+            r.conditions.len(),
+            r.statistic,
+            r.peak_spl_db,
+            r.total_spl_db,
+            dither_opt::report::quench_share(r)
+        );
+        for c in &r.conditions {
+            let level = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.1}"));
+            println!(
+                "  {:<12} {:>6} {:>6} dB  {:<9} {}",
+                c.name,
+                level(c.peak_spl_db),
+                level(c.total_spl_db),
+                match c.squeals {
+                    Some(true) => "squeals",
+                    Some(false) => "quenched",
+                    None => c.state.as_str(),
+                },
+                c.inputs
             );
         }
     }

@@ -82,6 +82,9 @@ pub struct DesignProblem<'a> {
     /// Seed frequencies per entry (Hz, [`resonance_frequencies`]), found once: an
     /// eigen-analysis of the coupled system per entry.
     seed_frequencies: OnceLock<Vec<Vec<f64>>>,
+    /// No control at every condition, in condition order, run once: what "quenched" at a
+    /// condition is judged against.
+    no_control: OnceLock<Vec<DesignOutcome>>,
 }
 
 impl<'a> DesignProblem<'a> {
@@ -101,6 +104,7 @@ impl<'a> DesignProblem<'a> {
             conditions: Vec::new(),
             descriptions: Vec::new(),
             seed_frequencies: OnceLock::new(),
+            no_control: OnceLock::new(),
         }
     }
 
@@ -229,13 +233,21 @@ impl<'a> DesignProblem<'a> {
             .par_iter()
             .map(|(_, _, m)| self.scored(m.evaluate(point)))
             .collect();
+        let no_control = self.no_control.get_or_init(|| {
+            models
+                .par_iter()
+                .map(|(_, _, m)| m.evaluate(&DesignPoint::BASELINE))
+                .collect()
+        });
+        let margin = self.model.metrics.squeal_prominence_db;
         let figures: Vec<ConditionFigures> = models
             .iter()
             .zip(&scored)
-            .map(|((name, inputs, _), e)| ConditionFigures {
+            .zip(no_control)
+            .map(|(((name, inputs, _), e), base)| ConditionFigures {
                 name: name.to_string(),
                 inputs: inputs.to_string(),
-                squeals: e.details.metrics.as_ref().map(|m| m.squeal),
+                squeals: e.details.squeals_against(base, margin),
                 state: e.details.state.describe(),
                 peak_spl_db: e.details.first_level(),
                 total_spl_db: e.details.second_level(),

@@ -115,8 +115,8 @@ pub struct ConditionFigures {
     /// What the condition changes, in words (empty for the nominal).
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub inputs: String,
-    /// Whether the run squeals (a tonal peak at the receiver, [`crate::metrics`]); absent
-    /// if the run was not physical.
+    /// Whether the run still squeals against no control at this condition
+    /// ([`DesignOutcome::squeals_against`]); absent if a run was not physical.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub squeals: Option<bool>,
     /// How the run ended, in words.
@@ -132,6 +132,27 @@ pub struct ConditionFigures {
 }
 
 impl DesignOutcome {
+    /// The squeal's own peak at the fixed receiver, dB re 20 uPa: the peak without the
+    /// dither's tone (a forced response is not squeal); absent if the run was not physical.
+    pub fn squeal_peak_db(&self) -> Option<f64> {
+        let m = self.metrics.as_ref()?;
+        Some(
+            m.dither_tone
+                .as_ref()
+                .map_or(m.peak_spl_db, |t| t.without_tone.peak_spl_db),
+        )
+    }
+
+    /// Whether the run still squeals against no control at the same condition: a tonal
+    /// peak stands out of the spectrum (the squeal detector) and the squeal's own peak has
+    /// not fallen by `margin_db` (the detector's prominence margin, `[radiation]
+    /// squeal_prominence_db`) below no control's. `None` if either run was not physical.
+    pub fn squeals_against(&self, no_control: &DesignOutcome, margin_db: f64) -> Option<bool> {
+        let m = self.metrics.as_ref()?;
+        let (own, base) = (self.squeal_peak_db()?, no_control.squeal_peak_db()?);
+        Some(m.squeal && own > base - margin_db)
+    }
+
     /// Whether the run is physical, within every actuator limit and, where
     /// `[listener] max_tone_audibility_db` is set, with a tone no more audible than that.
     pub fn feasible(&self) -> bool {

@@ -56,6 +56,10 @@ pub struct ReportData {
     /// ([`crate::sensitivity::QuenchMargin`]).
     #[serde(default)]
     pub quench_margins: Vec<crate::sensitivity::QuenchMargin>,
+    /// The evaluated designs that quench in the most conditions of a robust design
+    /// ([`super::from_run::quench_ranking`]).
+    #[serde(default)]
+    pub quench_ranking: Vec<QuenchRank>,
     /// Radiated pressure time series to write as WAV files. Not stored in
     /// `report-data.json` (too large); a rebuilt report keeps the WAV files and the
     /// [`ReportData::audio_summary`] of the run that wrote them.
@@ -504,4 +508,25 @@ impl ReportData {
             .filter_map(|r| self.design(&r.design).map(|d| (r.role, d)))
             .collect()
     }
+}
+
+/// One design of [`ReportData::quench_ranking`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct QuenchRank {
+    /// Index of the evaluation in the run.
+    pub index: usize,
+    /// The design's name.
+    pub design: String,
+    /// Its variables.
+    pub variables: Vec<Quantity>,
+    /// Conditions in which it quenches the squeal.
+    pub quenched: usize,
+    /// Conditions judged.
+    pub conditions: usize,
+    /// The two headline levels combined over the conditions (the search's objectives), dB.
+    pub combined: [f64; 2],
+    /// The two headline levels at the first condition (the nominal), dB.
+    pub nominal: Option<[f64; 2]>,
+    /// Within every limit at every condition.
+    pub feasible: bool,
 }

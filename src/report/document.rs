@@ -405,6 +405,42 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
         }
         None => b.push(missing("sensitivity table")),
     }
+    if !data.quench_ranking.is_empty() {
+        b.push(h(3, "Designs that quench in the most conditions"));
+        b.push(p(
+            "Every evaluated design, on the front or not, by the number of conditions in \
+             which it quenches the squeal (its own peak at the fixed receiver at least the \
+             squeal detector's margin below no control's at the same condition); the levels \
+             are the headline's, combined over the conditions as the search combined them, \
+             and at the nominal.",
+        ));
+        let labels = &data.headline_labels;
+        let db2 = |x: [f64; 2]| format!("{} / {}", fmt_db(x[0]), fmt_db(x[1]));
+        b.push(Block::Table {
+            headers: vec![
+                "design".into(),
+                "variables".into(),
+                "quenched in".into(),
+                format!("combined {} / {}", labels[0], labels[1]),
+                "at the nominal".into(),
+                "limits held".into(),
+            ],
+            rows: data
+                .quench_ranking
+                .iter()
+                .map(|q| {
+                    vec![
+                        q.design.clone(),
+                        variables_text(&q.variables),
+                        format!("{} of {}", q.quenched, q.conditions),
+                        db2(q.combined),
+                        q.nominal.map_or("-".into(), db2),
+                        if q.feasible { "yes" } else { "NO" }.into(),
+                    ]
+                })
+                .collect(),
+        });
+    }
     if !data.quench_margins.is_empty() {
         b.push(h(3, "Quench margins"));
         b.push(p(

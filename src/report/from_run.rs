@@ -2,14 +2,14 @@
 //! report's plain data. The physics and the optimiser stay unaware of the report.
 
 use crate::metrics::{AcousticMetrics, SpectrumAnalyzer};
-use crate::model::{DesignOutcome, Model};
+use crate::model::{DesignOutcome, DesignPoint, Model};
 use crate::optimise::{Evaluation, PointLabel, RunResult};
 use crate::sim::stability::StabilityReport;
 use crate::sim::SimOutput;
 
 use super::data::{
     BandLevel, Convergence, DesignSummary, Eigenvalue, LimitKind, LimitMargin, ModeId, ParetoPoint,
-    PressureSignal, Quantity, SpectrumSeries, SquealPrediction, TimeHistory,
+    PressureSignal, Quantity, QuenchRank, SpectrumSeries, SquealPrediction, TimeHistory,
 };
 
 /// Largest number of points of a stored spectrum or time history.
@@ -163,18 +163,7 @@ pub fn design_summary(_model: &Model, name: &str, o: &DesignOutcome) -> DesignSu
     DesignSummary {
         name: name.to_string(),
         actuator: o.actuator.clone(),
-        variables: vec![
-            Quantity {
-                name: "V0".into(),
-                value: o.design.amplitude,
-                unit: "V".into(),
-            },
-            Quantity {
-                name: "f0".into(),
-                value: o.design.frequency,
-                unit: "Hz".into(),
-            },
-        ],
+        variables: design_variables(&o.design),
         peak_spl_db: peak,
         total_spl_db: total,
         listener: o.listener.clone(),
@@ -209,6 +198,72 @@ pub fn judged_summary(
     summary
 }
 
+/// The design variables of a design: V0, f0 and, where it is searched, the random drive's
+/// relative band width.
+pub fn design_variables(d: &DesignPoint) -> Vec<Quantity> {
+    let mut v = vec![
+        Quantity {
+            name: "V0".into(),
+            value: d.amplitude,
+            unit: "V".into(),
+        },
+        Quantity {
+            name: "f0".into(),
+            value: d.frequency,
+            unit: "Hz".into(),
+        },
+    ];
+    if let Some(w) = d.relative_bandwidth {
+        v.push(Quantity {
+            name: "band width".into(),
+            value: w,
+            unit: "(relative)".into(),
+        });
+    }
+    v
+}
+
+/// Number of designs [`quench_ranking`] lists.
+pub const QUENCH_RANKING_LENGTH: usize = 8;
+
+/// The evaluated designs that quench the squeal in the most conditions of a robust design
+/// (then the lowest combined first level), front or not: where no design is quieter than
+/// no control over every condition, these say how far any came. Empty without `[robust]`.
+pub fn quench_ranking(result: &RunResult<DesignOutcome>) -> Vec<QuenchRank> {
+    let mut ranked: Vec<QuenchRank> = result
+        .evaluations
+        .iter()
+        .enumerate()
+        .filter(|(_, (_, e))| e.is_ok())
+        .filter_map(|(i, (_, e))| {
+            let r = e.details.robust.as_ref()?;
+            let quenched = r
+                .conditions
+                .iter()
+                .filter(|c| c.squeals == Some(false))
+                .count();
+            Some(QuenchRank {
+                index: i,
+                design: design_name(i, e),
+                variables: design_variables(&e.details.design),
+                quenched,
+                conditions: r.conditions.len(),
+                combined: [e.objectives[0], e.objectives[1]],
+                nominal: e.details.headline,
+                feasible: r.conditions.iter().all(|c| c.feasible),
+            })
+        })
+        .filter(|q| q.quenched > 0)
+        .collect();
+    ranked.sort_by(|a, b| {
+        b.quenched
+            .cmp(&a.quenched)
+            .then(a.combined[0].total_cmp(&b.combined[0]))
+    });
+    ranked.truncate(QUENCH_RANKING_LENGTH);
+    ranked
+}
+
 /// Name of an evaluation in tables and files.
 pub fn design_name(index: usize, e: &Evaluation<DesignOutcome>) -> String {
     format!(
@@ -228,18 +283,7 @@ pub fn pareto_points(result: &RunResult<DesignOutcome>) -> Vec<ParetoPoint> {
         .map(|(i, ((_, e), label))| ParetoPoint {
             design: design_name(i, e),
             actuator: e.details.actuator.clone(),
-            variables: vec![
-                Quantity {
-                    name: "V0".into(),
-                    value: e.details.design.amplitude,
-                    unit: "V".into(),
-                },
-                Quantity {
-                    name: "f0".into(),
-                    value: e.details.design.frequency,
-                    unit: "Hz".into(),
-                },
-            ],
+            variables: design_variables(&e.details.design),
             peak_spl_db: e.objectives[0],
             total_spl_db: e.objectives[1],
             effort: e.details.limits.as_ref().map(|l| l.reactive_power),

@@ -39,6 +39,7 @@ pub mod wav;
 
 pub use compare::{compare, write_comparison, Comparison};
 pub use data::ReportData;
+pub use design_blocks::quench_share;
 pub use output::{default_output_dir, OutputDir, RunRecord};
 pub use plots::Figure;
 pub use progress::Progress;

@@ -4,8 +4,8 @@
 //! a quench valley a few hertz wide can lie between them, quenched at both ends and not in
 //! the middle, or be left by a shift smaller than either. The margin scans the input over
 //! its whole range on an even grid (the nominal value added) and reports the contiguous
-//! interval around the nominal in which the design leaves no squeal tone at the receiver
-//! ([`crate::metrics::AcousticMetrics::squeal`]), e.g. "quenches for wheel frequency shifts
+//! interval around the nominal in which the design quenches the squeal
+//! ([`crate::model::DesignOutcome::squeals_against`] no control at the same value), e.g. "quenches for wheel frequency shifts
 //! within -1.2 % ... +0.6 %". The interval is as fine as the grid: its edges lie within one
 //! grid step outside the reported ends.
 
@@ -145,14 +145,17 @@ pub fn quench_margins(
         let runs: Vec<(usize, usize)> = (0..designs.len())
             .flat_map(|d| (0..values.len()).map(move |v| (d, v)))
             .collect();
+        let no_control: Vec<_> = models
+            .par_iter()
+            .map(|m| m.evaluate(&DesignPoint::BASELINE))
+            .collect();
+        let margin = model.metrics.squeal_prominence_db;
         let squeals: Vec<Option<bool>> = runs
             .par_iter()
             .map(|&(d, v)| {
                 models[v]
                     .evaluate(&designs[d].1)
-                    .metrics
-                    .as_ref()
-                    .map(|m| m.squeal)
+                    .squeals_against(&no_control[v], margin)
             })
             .collect();
         for (d, (label, _)) in designs.iter().enumerate() {

@@ -271,6 +271,7 @@ pub fn full_data() -> ReportData {
         ],
         sensitivity_study: None,
         quench_margins: Vec::new(),
+        quench_ranking: Vec::new(),
         audio_summary: None,
         provenance: Some(Provenance {
             run,
