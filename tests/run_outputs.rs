@@ -2,10 +2,11 @@
 //! every recommended design with its figures, each figure is a valid SVG and PNG of sensible
 //! size, the HTML references no external file, and `dither-opt report` rebuilds it.
 //!
-//! The plumbing needs designs on the front. With the shipped pass-by headline a 12-design
-//! search finds none quieter than no control (the shipped front's four lie at 1 V and
-//! 18 - 20 kHz), so the run here judges at the fixed receiver with the squeal's levels, where
-//! quenched designs are far quieter: the same outputs, other figures in them.
+//! The plumbing needs designs on the front. With the shipped pass-by headline over the
+//! scenario set no design is quieter than no control, so the run here judges at the fixed
+//! receiver with the squeal's levels, where quenched designs are far quieter: the same
+//! outputs, other figures in them. Two scenarios instead of eight and the baffled wheel's
+//! far field keep it cheap; the scenario bookkeeping is the same.
 
 use std::process::Command;
 
@@ -13,7 +14,9 @@ use std::process::Command;
 fn fixed_receiver_problem(dir: &std::path::Path) -> std::path::PathBuf {
     let text = dither_opt::problem::CASE_STUDY_TOML
         .replacen("headline = \"pass-by\"", "headline = \"fixed-receiver\"", 1)
-        .replacen("dither_tone = \"counted\"", "dither_tone = \"excluded\"", 1);
+        .replacen("dither_tone = \"counted\"", "dither_tone = \"excluded\"", 1)
+        .replacen("scenarios = 8 ", "scenarios = 2 ", 1)
+        .replacen("wheel_radiation = \"bem\"", "wheel_radiation = \"baffled\"", 1);
     let path = dir.join("fixed-receiver.toml");
     std::fs::write(&path, text).expect("problem written");
     path

@@ -172,6 +172,7 @@ impl Model {
         let far_field = far_field_for(loaded, &wheel)?;
         let listener = listen::Listener::build(p, Some(&track), wheel.rolling_radius)?;
         let mut actuators = Vec::new();
+        let mut patched = PatchedBodies::default();
         for actuator in crate::actuator::build_catalogue(&p.actuators)? {
             actuators.push(build_actuator(
                 loaded,
@@ -182,6 +183,7 @@ impl Model {
                 modal_text.as_deref(),
                 imported.as_ref(),
                 settings.sample_rate,
+                &mut patched,
             )?);
         }
         Ok(Model {
@@ -331,6 +333,16 @@ fn mode_face(m: &crate::wheel::WheelMode) -> ModeFace {
     }
 }
 
+/// The wheels already built for patch sets, so that entries with the same patches (one
+/// set driven in different ways) share one FE solution and one far field.
+#[derive(Default)]
+struct PatchedBodies {
+    /// (added mass, the wheel solved with it).
+    wheels: Vec<(crate::wheel::AddedMass, WheelModel)>,
+    /// (patched wheel with its partners, its radiator, its far field).
+    radiating: Vec<(WheelModel, Radiator, Arc<dyn ModalFarField>)>,
+}
+
 /// One catalogue entry with its bodies; `far_field` is the plain wheel's (a stack leaves the
 /// wheel as it is).
 #[allow(clippy::too_many_arguments)]
@@ -343,17 +355,25 @@ fn build_actuator(
     modal_text: Option<&str>,
     imported: Option<&crate::problem::receptance_file::ImportedReceptance>,
     sample_rate: f64,
+    built: &mut PatchedBodies,
 ) -> Result<ActuatorModel, ModelError> {
     let p = &loaded.problem;
     match &actuator {
         Actuator::WheelPatches(set) => {
             let added = set.added_mass();
-            let mass = [crate::wheel::AddedMass {
+            let mass = crate::wheel::AddedMass {
                 mass: added.mass,
                 inner_radius: added.inner_radius,
                 outer_radius: added.outer_radius,
-            }];
-            let wheel = build_wheel(loaded, modal_text, p.highest_frequency(), &mass)?;
+            };
+            let wheel = match built.wheels.iter().find(|(m, _)| *m == mass) {
+                Some((_, w)) => w.clone(),
+                None => {
+                    let w = build_wheel(loaded, modal_text, p.highest_frequency(), &[mass])?;
+                    built.wheels.push((mass, w.clone()));
+                    w
+                }
+            };
             // Excited sin partners and rotating inputs (src/actuator/rotation.rs).
             let omega =
                 crate::actuator::patch::angular_speed(p.operating.speed(), p.wheel.rolling_radius);
@@ -362,8 +382,18 @@ fn build_actuator(
                 &wheel,
                 p.simulation.patch_rotation.then_some(omega),
             );
-            let radiator = radiator_for(loaded, &patched.wheel, sample_rate)?;
-            let far_field = far_field_for(loaded, &patched.wheel)?;
+            let (radiator, far_field) =
+                match built.radiating.iter().find(|(w, _, _)| *w == patched.wheel) {
+                    Some((_, r, f)) => (r.clone(), Arc::clone(f)),
+                    None => {
+                        let r = radiator_for(loaded, &patched.wheel, sample_rate)?;
+                        let f = far_field_for(loaded, &patched.wheel)?;
+                        built
+                            .radiating
+                            .push((patched.wheel.clone(), r.clone(), Arc::clone(&f)));
+                        (r, f)
+                    }
+                };
             Ok(ActuatorModel {
                 actuator: actuator.clone(),
                 wheel: patched.wheel,
