@@ -41,9 +41,17 @@ fn rel(a: f64, b: f64) -> f64 {
 fn catalogue_names_in_file_order_and_unknown_name_is_an_error() {
     let loaded = LoadedProblem::case_study().unwrap();
     let cat = &loaded.problem.actuators;
-    assert_eq!(cat.names(), vec!["rail-stack", "wheel-patches"]);
+    assert_eq!(
+        cat.names(),
+        vec![
+            "rail-stack",
+            "wheel-patches",
+            "wheel-patches-tracked",
+            "wheel-patches-random"
+        ]
+    );
     assert!(cat.contains("rail-stack") && !cat.contains("none"));
-    assert_eq!(build_catalogue(cat).unwrap().len(), 2);
+    assert_eq!(build_catalogue(cat).unwrap().len(), 4);
     assert!(matches!(
         Actuator::by_name(cat, "nope"),
         Err(ActuatorError::Unknown { .. })
@@ -81,14 +89,14 @@ fn eq20_stack_stiffness_by_hand_and_against_the_datasheet() {
     assert!((ratio - 1.9607).abs() < 1e-3, "{ratio}");
 }
 
-/// Table 7 read as 3 mm free stroke at 100 V: n_p d33 = 3e-5 m/V, n_p = 60000 layers;
-/// blocked force at 10 V: 54e6 * 3e-5 * 10 = 16.2 kN.
+/// The stroke from the layers: n_p = 0.244 m / 0.1 mm = 2440, n_p d33 = 2440 * 500e-12 =
+/// 1.22e-6 m/V (0.122 mm at 100 V); blocked force at 10 V: 54e6 * 1.22e-6 * 10 = 658.8 N.
 #[test]
 fn stack_stroke_and_sign_convention() {
     let s = case_stack();
-    assert!(rel(s.free_stroke_per_volt(), 3e-3 / 100.0) < 1e-12);
-    assert!(rel(s.implied_layers(), 60000.0) < 1e-9);
-    assert!(rel(s.blocked_force(10.0), 54e6 * 3e-5 * 10.0) < 1e-12);
+    assert!(rel(s.free_stroke_per_volt(), 1.22e-6) < 1e-12);
+    assert!(rel(s.implied_layers(), 2440.0) < 1e-9);
+    assert!(rel(s.blocked_force(10.0), 54e6 * 1.22e-6 * 10.0) < 1e-12);
     // A grounded stack is a restoring spring: pushing the rail +2 gives a force -2.
     assert!(rel(s.force_on_rail(1e-6, 0.0), -54.0) < 1e-12);
     // A rail that follows the free stroke exactly feels no force.
@@ -182,11 +190,12 @@ fn no_rail<'a>(voltage: &'a [f64]) -> LimitInputs<'a> {
 }
 
 /// Over-elongation: a rail excursion of 3.3 mm against Table 7's 3 mm is reported infeasible
-/// with g = 3.3 / 3 - 1 = 0.1; 2.7 mm is feasible with margin 0.1.
+/// with g = 3.3 / 3 - 1 = 0.1; 2.7 mm is feasible with margin 0.1. The drive, 10 V at 1 kHz,
+/// heats the stack by 5.9 K, far inside its 40 K.
 #[test]
 fn limits_detect_an_over_elongation() {
     let a = case_study_actuator("rail-stack");
-    let drive = a.drive(10.0, 10e3);
+    let drive = a.drive(10.0, 1e3);
     let voltage: Vec<f64> = (0..100).map(|k| drive.voltage(k as f64 * 1e-6)).collect();
     for (peak, feasible) in [(3.3e-3, false), (2.7e-3, true)] {
         let rail: Vec<f64> = (0..100)
@@ -371,8 +380,8 @@ fn limit_report_round_trips_through_json() {
     let json = serde_json::to_string(&r).unwrap();
     let back: dither_opt::actuator::LimitReport = serde_json::from_str(&json).unwrap();
     assert_eq!(back, r);
-    // Force of the stack at (y, V) = (-2e-5 m, 60 V): -54e6 (-2e-5 - 3e-5 * 60) = 98.28 kN.
-    assert!(rel(r.stack_force_peak.unwrap(), 54e6 * (2e-5 + 3e-5 * 60.0)) < 1e-12);
+    // Force of the stack at (y, V) = (-2e-5 m, 60 V): -54e6 (-2e-5 - 1.22e-6 * 60) = 5.03 kN.
+    assert!(rel(r.stack_force_peak.unwrap(), 54e6 * (2e-5 + 1.22e-6 * 60.0)) < 1e-12);
     // Stack capacitance from 0.1 mm layers: 2440 layers of eps33 A / 0.1 mm = 180.4 uF.
     let c = 2440.0 * 1700.0 * EPSILON_0 * PI * 0.025f64.powi(2) / 4.0 / 1e-4;
     assert!(rel(r.capacitance, c) < 1e-9, "{}", r.capacitance);
@@ -398,7 +407,7 @@ proptest::proptest! {
         let voltage_ok = r
             .constraints
             .iter()
-            .filter(|c| c.name != "stack_elongation")
+            .filter(|c| c.name.starts_with("voltage") || c.name.starts_with("field"))
             .all(|c| c.satisfied());
         proptest::prop_assert_eq!(voltage_ok, amp_frac < 1.0);
     }

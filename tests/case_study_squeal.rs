@@ -66,12 +66,38 @@ fn case_study_squeals_in_the_2_0_mode_near_365_hz() {
 }
 
 /// The paper's rail dither (V0 = 10 V, f0 = 10 kHz; paper Sec 7, Fig 21: the (2,0) peak from
-/// 118 to 85 dB, 33 dB down) quenches the squeal: the one-third-octave band of the baseline's
-/// squeal frequency falls by at least the paper's 33 dB less 10 dB (the margin
-/// `dither-opt validate` calls agreement). The tool gives about 50 dB.
+/// 118 to 85 dB, 33 dB down) quenches the squeal with the paper's stroke, Table 7's 3 mm read
+/// as the free stroke at 100 V: the one-third-octave band of the baseline's squeal frequency
+/// falls by at least the paper's 33 dB less 10 dB (the margin `dither-opt validate` calls
+/// agreement). The tool gives about 50 dB. With the layers' stroke the case study uses,
+/// 0.122 mm (25 times less force), it does not: the band falls by less than 3 dB.
 #[test]
-fn the_papers_rail_dither_quenches_the_squeal_band() {
-    let model = &*MODEL;
+fn the_papers_rail_dither_quenches_the_squeal_band_with_the_papers_stroke() {
+    let literal = {
+        let mut m = MODEL.clone();
+        let (i, _) = m.actuator("rail-stack").expect("rail stack");
+        let a = &mut m.actuators[i];
+        if let dither_opt::actuator::Actuator::RailStack(stack) = &mut a.actuator {
+            stack.stroke_per_volt = 3.0e-3 / 100.0;
+            a.rail_force_per_volt = stack.stiffness() * stack.stroke_per_volt;
+        }
+        m
+    };
+    let reduction = |model: &Model| band_reduction(model);
+    let paper = reduction(&literal);
+    assert!(
+        paper >= 23.0,
+        "squeal band down {paper:.1} dB under the paper's rail dither, literal stroke"
+    );
+    let layers = reduction(&MODEL);
+    assert!(
+        layers < 3.0,
+        "squeal band down {layers:.1} dB under the paper's rail dither, the layers' stroke"
+    );
+}
+
+/// The fall of the squeal's one-third-octave band under the paper's rail dither, dB.
+fn band_reduction(model: &Model) -> f64 {
     let band = |design: &DesignPoint, frequency: f64| -> f64 {
         let outcome = model.evaluate(design);
         assert!(outcome.state.is_physical(), "{}", outcome.state.describe());
@@ -100,10 +126,7 @@ fn the_papers_rail_dither_quenches_the_squeal_band() {
         },
         squeal,
     );
-    assert!(
-        before - after >= 23.0,
-        "squeal band {before:.1} dB -> {after:.1} dB under the paper's rail dither"
-    );
+    before - after
 }
 
 /// The global start aims at the coupled system's narrow valleys (src/model/seeds.rs): for
@@ -162,7 +185,7 @@ fn the_tone_audibility_limit_is_a_constraint_of_the_search() {
     let (stack, _) = MODEL.actuator("rail-stack").expect("the stack");
     let design = DesignPoint {
         actuator: Some(stack),
-        amplitude: 10.0,
+        amplitude: 5.0, // 10 V at 10 kHz heats the stack past its 40 K (59 K)
         frequency: 10_000.0,
         relative_bandwidth: None,
     };
@@ -185,7 +208,9 @@ fn the_tone_audibility_limit_is_a_constraint_of_the_search() {
             .and_then(|t| t.audibility.as_ref())
             .map(|a| a.audibility_db)
             .expect("the tone's audibility");
-        assert!(audibility > 50.0, "audibility {audibility} dB");
+        // Far above the 10 dB limit (44.5 dB at 10 V with the layers' stroke), so that it
+        // binds.
+        assert!(audibility > 20.0, "audibility {audibility} dB");
         let g = judged.constraints[slot];
         assert!(
             (g - (audibility - limit) / 10.0).abs() < 1e-12,

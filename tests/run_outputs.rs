@@ -16,7 +16,11 @@ fn fixed_receiver_problem(dir: &std::path::Path) -> std::path::PathBuf {
         .replacen("headline = \"pass-by\"", "headline = \"fixed-receiver\"", 1)
         .replacen("dither_tone = \"counted\"", "dither_tone = \"excluded\"", 1)
         .replacen("scenarios = 8 ", "scenarios = 2 ", 1)
-        .replacen("wheel_radiation = \"bem\"", "wheel_radiation = \"baffled\"", 1);
+        .replacen(
+            "wheel_radiation = \"bem\"",
+            "wheel_radiation = \"baffled\"",
+            1,
+        );
     let path = dir.join("fixed-receiver.toml");
     std::fs::write(&path, text).expect("problem written");
     path

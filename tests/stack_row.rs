@@ -216,8 +216,17 @@ fn row_of_one_at_the_contact_equals_the_lumped_stack() {
     // give 66.04 / 64.33 dB peak (the dither-driven residual near f0, far more sensitive
     // than the 107.8 dB tone) and a correlation of 0.932 (without the kick's ring-down,
     // common to both, the start-up difference (ii) weighs more).
+    // The row is Eq 21's spring, so the lumped stack is too; the figures above were measured
+    // with Table 7's 3 mm read as the free stroke.
     let model = common_row::case_study_with(
-        &[("lateral_impulse = 0.1 ", "lateral_impulse = 1.0 ")],
+        &[
+            ("lateral_impulse = 0.1 ", "lateral_impulse = 1.0 "),
+            ("mechanics = \"rod\" ", "mechanics = \"massless\" "),
+            (
+                "layer_thickness = 1.0e-4    #",
+                "free_stroke = 3.0e-3\nlayer_thickness = 1.0e-4    #",
+            ),
+        ],
         0.3,
         0.1,
         400e3,

@@ -85,10 +85,20 @@ fn fmt(x: f64) -> String {
 /// it lies inside and is not already one of them.
 pub fn scan_values(low: f64, high: f64, nominal: f64, points: usize) -> Vec<f64> {
     let n = points.max(2);
+    // Ends exact; a grid point within round-off of the nominal is the nominal.
+    let close = 1e-9 * (high - low).abs();
     let mut values: Vec<f64> = (0..n)
-        .map(|k| low + (high - low) * k as f64 / (n - 1) as f64)
+        .map(|k| {
+            let t = k as f64 / (n - 1) as f64;
+            let v = low * (1.0 - t) + high * t;
+            if (v - nominal).abs() < close {
+                nominal
+            } else {
+                v
+            }
+        })
         .collect();
-    if nominal > low && nominal < high && !values.iter().any(|v| (v - nominal).abs() < 1e-12) {
+    if nominal > low && nominal < high && !values.contains(&nominal) {
         values.push(nominal);
         values.sort_by(f64::total_cmp);
     }
@@ -181,7 +191,13 @@ mod tests {
     #[test]
     fn the_nominal_joins_the_grid_and_the_interval_is_the_run_around_it() {
         let values = scan_values(-0.02, 0.01, 0.0, 4);
-        assert_eq!(values, vec![-0.02, -0.01, 0.0, 0.01]);
+        let expected = [-0.02, -0.01, 0.0, 0.01];
+        assert_eq!(values.len(), 4);
+        assert!(values
+            .iter()
+            .zip(expected)
+            .all(|(v, e)| (v - e).abs() < 1e-15));
+        assert_eq!((values[0], values[2], values[3]), (-0.02, 0.0, 0.01));
         let values = scan_values(30.0, 60.0, 45.0, 4);
         assert_eq!(values, vec![30.0, 40.0, 45.0, 50.0, 60.0]);
         let s = [
