@@ -362,12 +362,19 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             paper: "85 dB (from 118 dB)".into(),
             tool: format!("{} (peak at {}), below 4 kHz: {}", db(peak_of(&rail_o.1)), mode_text(&rail_o.1), rail_o.2.map_or("-".into(), |(l, f)| format!("{l:.1} dB at {f:.0} Hz"))),
             verdict: diff(peak_of(&rail_o.1), 85.0),
-            reason: format!(
-                "the dither slip velocity is {:.3} m/s against a sliding velocity of {:.3} m/s (ratio {:.2}): the slip reverses every dither period, the friction force becomes a square wave at f0 and the wheel radiates the dither tone itself, which the paper's band (microphones up to 4 kHz) did not see",
-                rail_o.1.steady.dither_velocity_amplitude,
-                loaded.problem.operating.slip_velocity(),
-                rail_o.1.limits.as_ref().map_or(f64::NAN, |l| l.dither_velocity_ratio)
-            ),
+            reason: {
+                let ratio = rail_o.1.limits.as_ref().map_or(f64::NAN, |l| l.dither_velocity_ratio);
+                let consequence = if ratio >= 1.0 {
+                    "the slip reverses every dither period, the friction force becomes a square wave at f0 and the wheel radiates the dither tone itself, which the paper's band (microphones up to 4 kHz) did not see"
+                } else {
+                    "the slip does not reverse, the falling friction is not averaged away and the squeal stays; the peak is the dither's own tone, the rail's and the wheel's forced response at f0, which the paper's band (microphones up to 4 kHz) did not see"
+                };
+                format!(
+                    "the dither slip velocity is {:.3} m/s against a sliding velocity of {:.3} m/s (ratio {ratio:.2}): {consequence}",
+                    rail_o.1.steady.dither_velocity_amplitude,
+                    loaded.problem.operating.slip_velocity(),
+                )
+            },
         },
         ValidationRow {
             item: "Rail dither V0 = 10 V, f0 = 10 kHz: the squeal without the dither's own tone (Figs 21, 23)".into(),
@@ -400,8 +407,16 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         ValidationRow {
             item: "Rail dither: stack elongation within its limit (Fig 25)".into(),
             paper: "below 3 mm".into(),
-            tool: rail_o.1.limits.as_ref().and_then(|l| l.elongation_peak.zip(l.elongation_limit)).map_or("-".into(), |(p, lim)| format!("{:.3} mm of {:.1} mm", p * 1e3, lim * 1e3)),
-            verdict: rail_o.1.limits.as_ref().map_or("-".into(), |l| if l.feasible { "agree".into() } else { "differ".into() }),
+            tool: rail_o.1.limits.as_ref().and_then(|l| l.elongation_peak.zip(l.elongation_limit)).map_or("-".into(), |(p, lim)| format!(
+                "{:.3} mm of {:.1} mm; every limit {}",
+                p * 1e3,
+                lim * 1e3,
+                rail_o.1.limits.as_ref().map_or(String::new(), |l| {
+                    let violated: Vec<String> = l.constraints.iter().filter(|c| !c.satisfied()).map(|c| format!("{} ({:.3} {} against {:.3})", c.name, c.actual, c.unit, c.limit)).collect();
+                    if violated.is_empty() { "held".to_string() } else { format!("but {} held; exceeded: {}", if violated.len() == 1 { "one" } else { "some" }, violated.join(", ")) }
+                })
+            )),
+            verdict: rail_o.1.limits.as_ref().and_then(|l| l.elongation_peak.zip(l.elongation_limit)).map_or("-".into(), |(p, lim)| if p <= lim { "agree".into() } else { "differ".into() }),
             reason: "peak rail lateral displacement at the stack plus the static offset of the 50 V bias (the layers' free stroke, see the actuator entry); the limits also hold the stack's self-heating and the amplifier's current at f0".into(),
         },
         ValidationRow {

@@ -290,6 +290,31 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
     let recommended = data.recommended_designs();
     if recommended.is_empty() {
         b.push(missing("recommended design"));
+        // Say why: with everything counted, no control is as good as any design found.
+        if let Some(r) = &data.robust_baseline {
+            let worst = r
+                .conditions
+                .iter()
+                .max_by(|a, b| {
+                    a.peak_spl_db
+                        .unwrap_or(f64::NEG_INFINITY)
+                        .total_cmp(&b.peak_spl_db.unwrap_or(f64::NEG_INFINITY))
+                })
+                .map_or(String::new(), |c| {
+                    format!(", its loudest condition {} ({})", c.name, c.inputs)
+                });
+            b.push(p(format!(
+                "No design the search evaluated is quieter than no control by more than the \
+                 front resolution in either headline level, judged as the search judged them: \
+                 the {} over {} conditions (no control {} / {}{worst}). \
+                 The designs that quench the squeal in the most conditions are listed under \
+                 Sensitivity.",
+                r.statistic,
+                r.conditions.len(),
+                fmt_db(r.peak_spl_db),
+                fmt_db(r.total_spl_db),
+            )));
+        }
     }
     for (role, d) in recommended {
         b.push(h(3, &format!("{}: {}", role.title(), d.name)));
@@ -446,8 +471,9 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
         b.push(p(
             "Each input scanned over its range on an even grid (the nominal added), the \
              others at the problem's values: the contiguous range around the nominal in which \
-             the design leaves no squeal tone at the receiver (its edges lie within one grid \
-             step outside the ends given).",
+             the design quenches the squeal (its own peak at the fixed receiver at least the \
+             squeal detector's margin below no control's at the same value; the range's edges \
+             lie within one grid step outside the ends given).",
         ));
         b.push(Block::List(
             data.quench_margins.iter().map(|m| m.sentence()).collect(),
