@@ -23,6 +23,7 @@ mod report;
 mod robust_design;
 mod run_outputs;
 mod sensitivity;
+mod shared;
 mod sim_convergence;
 mod sim_reference;
 mod stack_rod;

@@ -2,7 +2,7 @@
 //! written by `dither-opt validate`) are reproduced. A changed figure must be a deliberate,
 //! reviewed update of that file: rerun `dither-opt validate` and commit its output.
 
-use dither_opt::model::{DesignPoint, Model};
+use dither_opt::model::DesignPoint;
 use dither_opt::problem::LoadedProblem;
 use rayon::prelude::*;
 use serde_json::Value;
@@ -22,7 +22,7 @@ fn case_study_figures_match_known_optima() {
         Some(loaded.hash.as_str()),
         "the case study changed since known-optima.json was written: rerun `dither-opt validate`"
     );
-    let model = Model::build(&loaded).expect("model builds");
+    let model = &*crate::shared::CASE_STUDY;
     let two_zero = model
         .wheel
         .modes

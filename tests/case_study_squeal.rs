@@ -7,16 +7,10 @@
 //! eigenvalue and time domain allows for the amplitude dependence of a limit cycle (the
 //! eigenvalue is the small-amplitude frequency, the FFT peak the limit cycle's).
 
-use std::sync::LazyLock;
-
 use dither_opt::metrics::ThirdOctaveBand;
 use dither_opt::model::{DesignPoint, Model};
-use dither_opt::problem::LoadedProblem;
 
-static MODEL: LazyLock<Model> = LazyLock::new(|| {
-    let loaded = LoadedProblem::load(None).expect("the built-in case study loads");
-    Model::build(&loaded).expect("the case study builds")
-});
+use crate::shared::CASE_STUDY as MODEL;
 
 #[test]
 fn case_study_squeals_in_the_2_0_mode_near_365_hz() {

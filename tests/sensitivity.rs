@@ -2,20 +2,14 @@
 //! friction factor against the closed-form growth rate of a one-mode wheel on a rigid rail,
 //! the table's structure and nominal row, thread-count independence, and the flip rule.
 
-use std::sync::LazyLock;
-
 use dither_opt::model::{DesignPoint, Model};
-use dither_opt::problem::LoadedProblem;
 use dither_opt::sensitivity::{
     self, evaluation_count, Factor, FactorKind, FactorRow, Objective, Outcome, Recommended,
     Settings, Side, Subject,
 };
 use dither_opt::sim::{stability, CoupledSystem};
 
-static MODEL: LazyLock<Model> = LazyLock::new(|| {
-    let loaded = LoadedProblem::load(None).expect("the built-in case study loads");
-    Model::build(&loaded).expect("the case study builds")
-});
+use crate::shared::CASE_STUDY as MODEL;
 
 /// The squealing wheel mode of the case study alone, on a rigid rail and without the normal
 /// coupling: the one-mode wheel of `sim::reference` with the case study's contact, and its

@@ -114,16 +114,19 @@ fn the_case_study_draws_eight_scenarios_within_their_ranges_reproducibly() {
     }
 }
 
-/// The case study with the baffled wheel (no boundary elements: the radiation does not
-/// enter what is checked here), built once.
+/// The case study with the baffled wheel and a coarse wheel mesh (the radiation and the
+/// modes' accuracy do not enter what is checked here), built once.
 fn model() -> &'static Model {
     static MODEL: OnceLock<Model> = OnceLock::new();
     MODEL.get_or_init(|| {
-        let text = CASE_STUDY_TOML.replacen(
-            "wheel_radiation = \"bem\"",
-            "wheel_radiation = \"baffled\"",
-            1,
-        );
+        let text = CASE_STUDY_TOML
+            .replacen(
+                "wheel_radiation = \"bem\"",
+                "wheel_radiation = \"baffled\"",
+                1,
+            )
+            .replacen("element_size = 0.010", "element_size = 0.02", 1)
+            .replacen("max_nodal_diameters = 40", "max_nodal_diameters = 6", 1);
         Model::build(&load(&text).expect("loads")).expect("builds")
     })
 }

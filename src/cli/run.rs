@@ -423,11 +423,19 @@ pub fn run(args: &Args, quiet: bool, verbose: u8) -> Result<(), CliError> {
         )?;
         data.quench_ranking = from_run::quench_ranking(&result);
         if !args.sensitivity.no_sensitivity {
-            // The studied designs, and the designs that quench in the most conditions.
-            let mut margin_designs = studied.clone();
-            for q in data.quench_ranking.iter().take(MARGIN_RANKED) {
-                let design = result.evaluations[q.index].1.details.design;
-                if !margin_designs.iter().any(|(_, d)| *d == design) {
+            // The recommended designs; without any, the designs that quench in the most
+            // conditions.
+            let mut margin_designs: Vec<(String, DesignPoint)> = Vec::new();
+            for r in &data.recommended {
+                if let Some((label, design)) = studied.iter().find(|(l, _)| *l == r.design) {
+                    if !margin_designs.iter().any(|(_, d)| d == design) {
+                        margin_designs.push((label.clone(), *design));
+                    }
+                }
+            }
+            if margin_designs.is_empty() {
+                for q in data.quench_ranking.iter().take(MARGIN_RANKED) {
+                    let design = result.evaluations[q.index].1.details.design;
                     margin_designs.push((q.design.clone(), design));
                 }
             }
@@ -584,11 +592,10 @@ fn louder_than_no_control(data: &ReportData) -> Vec<Warning> {
 /// Points of the quench-margin scan of each input.
 const MARGIN_POINTS: usize = 9;
 
-/// Designs of the quench ranking whose margins are scanned beside the studied ones.
+/// Designs of the quench ranking whose margins are scanned when nothing is recommended.
 const MARGIN_RANKED: usize = 3;
 
-/// The quench margins of the studied designs along the wheel's frequency shift and the
-/// speed: over the problem's `[robust.uncertain]` ranges where it gives them, else over the
+/// The quench margins of `designs` along the wheel's frequency shift and the speed: over the problem's `[robust.uncertain]` ranges where it gives them, else over the
 /// sensitivity study's default ranges.
 fn quench_margins(
     model: &Model,
