@@ -35,10 +35,12 @@
 //! d33 100 V = 0.122 mm. The stroke per volt is therefore an input (`free_stroke` at V_max, or
 //! from `layer_thickness`); the limit check uses the datasheet maximum elongation.
 //!
-//! **Quasi-static model.** Eq 21 treats the stack as a massless spring. Its first axial
-//! resonance (base fixed, head free) is c / (4 L) = sqrt(E_p / rho) / (4 L_p) = 2.66 kHz for
-//! Table 7, below a 10 kHz dither: the limit report gives the ratio
-//! ([`StackSet::first_resonance`]) so that the user sees when the model is stretched.
+//! **Mass and resonance.** Eq 21 treats the stack as a massless spring. Its first axial
+//! resonance (base fixed, head free) is c / (4 L) with c = sqrt(E / rho) and the effective
+//! modulus E = K_A L_p / A_p of the stiffness used: 1.9 kHz for Table 7, inside the dither
+//! band. With `mechanics = "rod"` (the default) the stack at the contact is a distributed rod
+//! ([`super::stack_rod`], [`StackSet::rod`]) whose dynamic stiffness loads the rail; the
+//! limit report gives f0 over the resonance either way ([`StackSet::first_resonance`]).
 
 use serde::{Deserialize, Serialize};
 
