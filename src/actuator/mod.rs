@@ -144,13 +144,17 @@ impl Actuator {
         }
     }
 
-    /// Whether the entry's drive follows the wheel's frequencies (a tracking sine).
-    pub fn tracks_wheel(&self) -> bool {
-        let kind = match self {
+    /// The entry's drive form as the catalogue gives it.
+    fn drive_input(&self) -> &DriveInput {
+        match self {
             Actuator::WheelPatches(p) => &p.drive,
             Actuator::RailStack(s) => &s.drive,
-        };
-        matches!(kind, DriveInput::TrackingSine { .. })
+        }
+    }
+
+    /// Whether the entry's drive follows the wheel's frequencies (a tracking sine).
+    pub fn tracks_wheel(&self) -> bool {
+        matches!(self.drive_input(), DriveInput::TrackingSine { .. })
     }
 
     /// The drive for amplitude V0 (V) and frequency f0 (Hz), at the entry's bias and in its
@@ -167,10 +171,7 @@ impl Actuator {
         frequency: f64,
         relative_bandwidth: Option<f64>,
     ) -> Drive {
-        let kind = match self {
-            Actuator::WheelPatches(p) => &p.drive,
-            Actuator::RailStack(s) => &s.drive,
-        };
+        let kind = self.drive_input();
         match (kind, relative_bandwidth) {
             (
                 DriveInput::Random {
@@ -195,11 +196,7 @@ impl Actuator {
     /// The range of the random drive's relative band width searched, where the entry makes
     /// it a design variable (`drive.bandwidth_range`).
     pub fn bandwidth_range(&self) -> Option<[f64; 2]> {
-        let kind = match self {
-            Actuator::WheelPatches(p) => &p.drive,
-            Actuator::RailStack(s) => &s.drive,
-        };
-        match kind {
+        match self.drive_input() {
             DriveInput::Random {
                 bandwidth_range, ..
             } => *bandwidth_range,

@@ -140,17 +140,6 @@ impl StackSet {
                 )
         });
         let stiffness = input.stiffness.unwrap_or(material_stiffness);
-        let at_contact = input.count == 1 && input.distance_from_contact == 0.0;
-        let rod = (input.mechanics == StackMechanics::Rod && at_contact).then(|| {
-            StackRod::from_datasheet_stiffness(
-                input.length,
-                area,
-                stiffness,
-                input.material.density,
-                input.loss_factor,
-                input.mount_stiffness,
-            )
-        });
         let findings = stack_rod::consistency_findings(
             &StackDatasheet {
                 stroke_per_volt,
@@ -170,7 +159,7 @@ impl StackSet {
         .into_iter()
         .map(|f| f.message)
         .collect();
-        Ok(Self {
+        let mut set = Self {
             name: input.name.clone(),
             length: input.length,
             area,
@@ -191,13 +180,32 @@ impl StackSet {
             passing_positions: input.passing_positions,
             passing_statistic: input.passing_statistic,
             drive: input.drive.clone(),
-            rod,
+            rod: None,
             loss_tangent: input.loss_tangent,
             heat_transfer_coefficient: input.heat_transfer_coefficient,
             max_temperature_rise: input.max_temperature_rise,
             max_current: input.max_current,
             findings,
-        })
+        };
+        // A rod where the model lumps the stack at the contact; a row in the rail FE stays
+        // the spring.
+        if input.mechanics == StackMechanics::Rod && set.at_contact() {
+            set.rod = Some(set.rod_of(input.loss_factor, input.mount_stiffness));
+        }
+        Ok(set)
+    }
+
+    /// This stack as a distributed rod with the effective modulus of the stiffness used
+    /// ([`StackRod::from_datasheet_stiffness`]), loss factor and mount stiffness as given.
+    fn rod_of(&self, loss_factor: f64, mount_stiffness: Option<f64>) -> StackRod {
+        StackRod::from_datasheet_stiffness(
+            self.length,
+            self.area,
+            self.stiffness,
+            self.density,
+            loss_factor,
+            mount_stiffness,
+        )
     }
 
     /// K_A of one stack, N/m (Eq 20 or the datasheet).
@@ -318,8 +326,7 @@ impl StackSet {
     /// stiffness used (the datasheet's includes glue and end pieces, and the stack's mass
     /// moves with it).
     pub fn first_resonance(&self) -> f64 {
-        let modulus = self.stiffness * self.length / self.area;
-        (modulus / self.density).sqrt() / (4.0 * self.length)
+        self.rod_of(0.0, None).quarter_wave_frequency()
     }
 
     /// |G(f0)| of the rod ([`StackRod::drive_factor`]): the drive force on a blocked rail

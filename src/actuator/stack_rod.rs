@@ -284,19 +284,11 @@ impl StackRod {
 /// (conservative: hotter) side of the 10-30 usually quoted for actuators.
 pub const NATURAL_CONVECTION_COEFFICIENT: f64 = 10.0;
 
-/// Current amplitude I = omega C V0 of a sine of amplitude V0 (V) on capacitance C (F), A.
-pub fn current_amplitude(frequency_hz: f64, capacitance: f64, v0: f64) -> f64 {
-    2.0 * PI * frequency_hz * capacitance * v0
-}
-
-/// Reactive power omega C V0^2 / 2 of a sine of amplitude V0 on capacitance C, VA.
-pub fn reactive_power(frequency_hz: f64, capacitance: f64, v0: f64) -> f64 {
-    0.5 * 2.0 * PI * frequency_hz * capacitance * v0 * v0
-}
-
-/// Dielectric loss power omega C V0^2 tan_delta / 2, W. A DC bias adds none (no current).
+/// Dielectric loss power omega C V0^2 tan_delta / 2 of a sine of amplitude V0, W: the
+/// reactive power ([`super::drive::reactive_power`]) times tan delta. A DC bias adds none (no
+/// current).
 pub fn dielectric_loss_power(frequency_hz: f64, capacitance: f64, v0: f64, tan_delta: f64) -> f64 {
-    reactive_power(frequency_hz, capacitance, v0) * tan_delta
+    super::drive::reactive_power(capacitance, v0, frequency_hz) * tan_delta
 }
 
 /// Lateral (cylindrical) surface pi D L of a stack, m^2.
@@ -652,8 +644,17 @@ mod tests {
         // I = 2 pi 1e3 1e-5 50 = pi A; Q = pi 50 / 2 = 25 pi VA; P = 0.02 Q = pi / 2 W;
         // S = pi 0.025 0.244 m^2, so dT = (pi / 2) / (10 pi 0.0061) = 1 / 0.122 = 8.197 K.
         let (f, c, v0) = (1000.0, 10e-6, 50.0);
-        assert_relative_eq!(current_amplitude(f, c, v0), PI, max_relative = 1e-12);
-        assert_relative_eq!(reactive_power(f, c, v0), 25.0 * PI, max_relative = 1e-12);
+        let sine = crate::actuator::Drive::Sine(crate::actuator::DriveSignal {
+            bias: 0.0,
+            amplitude: v0,
+            frequency: f,
+        });
+        assert_relative_eq!(sine.peak_current(c), PI, max_relative = 1e-12);
+        assert_relative_eq!(
+            crate::actuator::drive::reactive_power(c, v0, f),
+            25.0 * PI,
+            max_relative = 1e-12
+        );
         let p = dielectric_loss_power(f, c, v0, 0.02);
         assert_relative_eq!(p, 0.5 * PI, max_relative = 1e-12);
         let s = lateral_surface(0.025, 0.244);
