@@ -534,12 +534,7 @@ fn evaluations_csv(result: &optimise::RunResult<DesignOutcome>) -> String {
         let d = &e.details;
         // "k/n" of a robust design: the conditions in which it quenches the squeal.
         let quenched = d.robust.as_ref().map_or(String::new(), |r| {
-            let k = r
-                .conditions
-                .iter()
-                .filter(|c| c.squeals == Some(false))
-                .count();
-            format!("{k}/{}", r.conditions.len())
+            format!("{}/{}", r.quenched_count(), r.conditions.len())
         });
         s += &format!(
             "{i},{},{},{},{},{},{},{},{},{:?},{quenched}\n",

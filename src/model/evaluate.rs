@@ -107,6 +107,17 @@ pub struct RobustFigures {
     pub conditions: Vec<ConditionFigures>,
 }
 
+impl RobustFigures {
+    /// Number of conditions in which the design quenches the squeal
+    /// ([`ConditionFigures::squeals`] is `Some(false)`).
+    pub fn quenched_count(&self) -> usize {
+        self.conditions
+            .iter()
+            .filter(|c| c.squeals == Some(false))
+            .count()
+    }
+}
+
 /// One condition's figures of a design.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ConditionFigures {

@@ -60,15 +60,12 @@ pub(super) fn robust_blocks(r: &crate::model::RobustFigures, explain: bool, out:
     });
 }
 
-/// "Quenched in k of n conditions (...)": the share of the scenarios in which the design
-/// leaves no squeal tone at the receiver, and where it does not.
+/// "Quenched in k of n conditions (...)": the share of the conditions in which the design
+/// quenches the squeal ([`crate::model::DesignOutcome::squeals_against`] no control there),
+/// and where it does not.
 pub fn quench_share(r: &crate::model::RobustFigures) -> String {
     let n = r.conditions.len();
-    let quenched = r
-        .conditions
-        .iter()
-        .filter(|c| c.squeals == Some(false))
-        .count();
+    let quenched = r.quenched_count();
     let squealing: Vec<&str> = r
         .conditions
         .iter()

@@ -237,11 +237,7 @@ pub fn quench_ranking(result: &RunResult<DesignOutcome>) -> Vec<QuenchRank> {
         .filter(|(_, (_, e))| e.is_ok())
         .filter_map(|(i, (_, e))| {
             let r = e.details.robust.as_ref()?;
-            let quenched = r
-                .conditions
-                .iter()
-                .filter(|c| c.squeals == Some(false))
-                .count();
+            let quenched = r.quenched_count();
             Some(QuenchRank {
                 index: i,
                 design: design_name(i, e),
