@@ -291,9 +291,9 @@ pub fn run(args: &Args, quiet: bool, verbose: u8) -> Result<(), CliError> {
         // No control is always a choice, at zero effort: what it is as good as leaves the
         // front (judged as the search judged every design, over the conditions of a robust
         // design).
-        let no_control = problem.judge(&DesignPoint::BASELINE).objectives;
-        let dropped =
-            result.drop_dominated_by_reference(&no_control, &problem.objective_resolutions());
+        let no_control = problem.judge(&DesignPoint::BASELINE);
+        let dropped = result
+            .drop_dominated_by_reference(&no_control.objectives, &problem.objective_resolutions());
         if dropped > 0 {
             say(&format!(
                 "{dropped} front designs left out: no control is as good in every objective"
@@ -355,11 +355,8 @@ pub fn run(args: &Args, quiet: bool, verbose: u8) -> Result<(), CliError> {
             pareto: from_run::pareto_points(&result),
             convergence: from_run::convergence(&result),
             sweeps,
-            robust_baseline: if loaded.problem.robust.is_active() {
-                problem.judge(&DesignPoint::BASELINE).details.robust
-            } else {
-                None
-            },
+            // Present only for a robust design (the plain judgement attaches none).
+            robust_baseline: no_control.details.robust.clone(),
             ..Default::default()
         };
         for sim in std::iter::once(&baseline).chain(selected.iter().map(|(_, s)| s)) {

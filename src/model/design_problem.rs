@@ -228,17 +228,25 @@ impl<'a> DesignProblem<'a> {
     fn robust_evaluation(&self, point: &DesignPoint) -> Evaluation<DesignOutcome> {
         let robust = &self.model.loaded.problem.robust;
         let models = self.described_models();
-        // Collected in condition order: the result does not depend on the thread count.
-        let scored: Vec<Evaluation<DesignOutcome>> = models
-            .par_iter()
-            .map(|(_, _, m)| self.scored(m.evaluate(point)))
-            .collect();
         let no_control = self.no_control.get_or_init(|| {
             models
                 .par_iter()
                 .map(|(_, _, m)| m.evaluate(&DesignPoint::BASELINE))
                 .collect()
         });
+        // Collected in condition order: the result does not depend on the thread count. No
+        // control is the run already made for `no_control`.
+        let scored: Vec<Evaluation<DesignOutcome>> = models
+            .par_iter()
+            .zip(no_control)
+            .map(|((_, _, m), base)| {
+                if *point == DesignPoint::BASELINE {
+                    self.scored(base.clone())
+                } else {
+                    self.scored(m.evaluate(point))
+                }
+            })
+            .collect();
         let margin = self.model.metrics.squeal_prominence_db;
         let figures: Vec<ConditionFigures> = models
             .iter()

@@ -6,7 +6,6 @@
 use super::{radiator_for, Model, ModelError};
 use crate::contact::Contact;
 pub use crate::problem::robust::Variation;
-use crate::problem::Violation;
 use crate::wheel::WheelModel;
 
 impl Model {
@@ -54,13 +53,7 @@ impl Model {
             p.wheel.rolling_radius,
         )?;
         if let Some(factor) = variation.wheel_damping_factor {
-            if !(factor.is_finite() && factor > 0.0) {
-                return Err(ModelError::Problem(self.loaded.invalid(Violation {
-                    field: "wheel.damping".into(),
-                    expected: "a positive, finite factor on the modal damping".into(),
-                    found: factor.to_string(),
-                })));
-            }
+            // Checked with the variation above (a positive, finite factor).
             scale_damping(&mut model.wheel, factor);
             for actuator in &mut model.actuators {
                 scale_damping(&mut actuator.wheel, factor);

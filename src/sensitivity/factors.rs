@@ -160,6 +160,18 @@ impl FactorKind {
         }
     }
 
+    /// `model` with this input at `value` ([`Model::varied`]); a model that cannot be built
+    /// there is an error naming the factor and the value.
+    pub fn varied(self, model: &Model, value: f64) -> Result<Model, super::SensitivityError> {
+        model
+            .varied(&self.variation(model, value))
+            .map_err(|source| super::SensitivityError::Model {
+                factor: self.key().to_string(),
+                value,
+                source: Box::new(source),
+            })
+    }
+
     /// The variation that sets this input to `value` on `model`.
     pub fn variation(self, model: &Model, value: f64) -> Variation {
         let mut v = Variation::default();

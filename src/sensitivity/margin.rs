@@ -142,15 +142,7 @@ pub fn quench_margins(
         let values = scan_values(low, high, nominal, points);
         let models: Vec<Model> = values
             .par_iter()
-            .map(|&value| {
-                model
-                    .varied(&kind.variation(model, value))
-                    .map_err(|source| SensitivityError::Model {
-                        factor: kind.key().to_string(),
-                        value,
-                        source: Box::new(source),
-                    })
-            })
+            .map(|&value| kind.varied(model, value))
             .collect::<Result<_, _>>()?;
         let runs: Vec<(usize, usize)> = (0..designs.len())
             .flat_map(|d| (0..values.len()).map(move |v| (d, v)))

@@ -255,13 +255,7 @@ pub fn run(
     let mut variants: Vec<Model> = Vec::with_capacity(1 + 2 * factors.len());
     for f in &factors {
         for side in Side::BOTH {
-            let v = f.kind.variation(model, f.value(side));
-            let varied = model.varied(&v).map_err(|source| SensitivityError::Model {
-                factor: f.key.clone(),
-                value: f.value(side),
-                source: Box::new(source),
-            })?;
-            variants.push(varied);
+            variants.push(f.kind.varied(model, f.value(side))?);
         }
     }
     let n = subjects.len();
