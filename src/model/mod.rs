@@ -156,9 +156,9 @@ impl Model {
     pub fn build(loaded: &LoadedProblem) -> Result<Model, ModelError> {
         let p = &loaded.problem;
         let band_top = p.highest_frequency();
-        let modal_text = crate::problem::modal_file::read_modal_text(loaded)?;
+        let files = loaded.data_files()?;
+        let (modal_text, imported) = (files.modal_text, files.receptance);
         let wheel = build_wheel(loaded, modal_text.as_deref(), band_top, &[])?;
-        let imported = crate::problem::receptance_file::load(loaded)?;
         let band = crate::track::fit_band(p);
         let track = TrackModel::build(&p.track, imported.as_ref(), band, None)?;
         let contact = Contact::build(
@@ -247,6 +247,15 @@ fn build_wheel(
     .map_err(|e| match e {
         WheelError::File(file) => ModelError::Problem(file.locate(loaded)),
         other => ModelError::Wheel(other),
+    })
+    .and_then(|wheel| {
+        if wheel.modes.is_empty() {
+            let lowest = loaded.problem.wheel.lowest_nodal_diameters;
+            let violation = crate::problem::no_mode_in_band(lowest, band_top_hz);
+            Err(ModelError::Problem(loaded.invalid(violation)))
+        } else {
+            Ok(wheel)
+        }
     })
 }
 

@@ -121,6 +121,23 @@ pub struct EvenAngles {
 }
 
 impl PatchAngles {
+    /// The number of patches.
+    pub fn count(&self) -> usize {
+        match self {
+            PatchAngles::List(list) => list.len(),
+            PatchAngles::Even(even) => even.count as usize,
+        }
+    }
+
+    /// Whether every angle is finite (checked without listing them: a count is bounded by
+    /// `[limits]` only after the sections are checked).
+    fn all_finite(&self) -> bool {
+        match self {
+            PatchAngles::List(list) => list.iter().all(|a| a.is_finite()),
+            PatchAngles::Even(even) => even.first_deg.is_finite(),
+        }
+    }
+
     /// The angles in radians, in file order.
     pub fn radians(&self) -> Vec<f64> {
         match self {
@@ -485,18 +502,18 @@ impl PatchSetInput {
         v.positive("width_back", self.width_back, "m");
         v.positive("thickness", self.thickness, "m");
         v.positive("web_thickness", self.web_thickness, "m");
-        let angles = self.angles.radians();
-        if angles.is_empty() {
+        let count = self.angles.count();
+        if count == 0 {
             v.fail("angles", "at least one patch", "none");
         }
-        if angles.iter().any(|a| !a.is_finite()) {
-            v.fail("angles", "finite angles in degrees", format!("{angles:?}"));
+        if !self.angles.all_finite() {
+            v.fail("angles", "finite angles in degrees", "a non-finite angle");
         }
         if let Some(pol) = &self.polarities {
-            if pol.len() != angles.len() {
+            if pol.len() != count {
                 v.fail(
                     "polarities",
-                    format!("one polarity per patch ({} patches)", angles.len()),
+                    format!("one polarity per patch ({count} patches)"),
                     format!("{} values", pol.len()),
                 );
             }

@@ -7,6 +7,7 @@
 //! `[objectives]`, `[constraints]`, `[optimiser]`. Unknown keys are errors. Quantities are
 //! SI unless the key says otherwise (`speed_kmh`, `band_hz`).
 
+mod data_files;
 mod error;
 mod source;
 mod validate;
@@ -14,6 +15,7 @@ mod validate;
 pub mod actuators;
 pub mod contact;
 pub mod design;
+pub mod limits;
 pub mod listener;
 pub mod modal_file;
 pub mod operating;
@@ -30,6 +32,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
+pub use data_files::{no_mode_in_band, DataFiles};
 pub use error::{Location, ProblemError};
 pub use source::{SourceText, SpanMap};
 pub use validate::{Validator, Violation};
@@ -81,6 +84,10 @@ pub struct Problem {
     /// them); absent: the design is for the operating point above only.
     #[serde(default)]
     pub robust: robust::RobustInput,
+    /// The largest model and simulation a run may build (`problem::limits`); a problem whose
+    /// estimates exceed them is refused before any work.
+    #[serde(default)]
+    pub limits: limits::LimitsInput,
 }
 
 fn default_seed() -> u64 {
@@ -107,6 +114,11 @@ impl Problem {
         v.section("simulation", |v| self.simulation.validate(v));
         v.section("design", |v| self.design.validate(v));
         v.section("robust", |v| self.robust.validate(v));
+        v.section("limits", |v| self.limits.validate(v));
+        // The estimates need sane sections: only a problem that passed them is estimated.
+        if v.violations().is_empty() {
+            limits::validate_demands(self, &mut v);
+        }
         self.validate_across(&mut v);
         v.into_violations()
     }

@@ -28,7 +28,8 @@
 //! - `damping` (optional column, cells may be empty): modal damping; empty means the Eq 1
 //!   rule of the problem file.
 //!
-//! **Face block** (optional): the face-normal (lateral) displacement along the field-side
+//! **Face block** (required by every command that radiates, i.e. `check`, `simulate`, `run`;
+//! `modes` reads a file without it): the face-normal (lateral) displacement along the field-side
 //! face at theta = 0, 1/sqrt(kg). Header `radius_m` then one column per mode, in the order of
 //! the mode block (names free). Radii in m, strictly increasing.
 //!

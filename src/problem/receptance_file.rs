@@ -219,6 +219,21 @@ pub fn parse(text: &str) -> Result<ImportedReceptance, ReceptanceFileError> {
             format!("expected at least 8 frequencies, found {}", freqs.len()),
         ));
     }
+    // A receptance that is zero at every frequency is a rigid track: nothing to fit, and
+    // the coupled system would have no rail motion at all. Refuse it where it was read.
+    for (p, cols) in pair_cols.iter().enumerate() {
+        if cols.is_some() && data[p].iter().all(|z| z.norm() == 0.0) {
+            return Err(err(
+                header_line.max(1),
+                1,
+                format!(
+                    "{name}: a non-zero receptance in m/N at some frequency (zero throughout \
+                     is a rigid track; leave the columns out to use the built-in FE)",
+                    name = PAIRS[p]
+                ),
+            ));
+        }
+    }
     let make = |p: usize| {
         pair_cols[p].map(|_| Receptance {
             frequencies: freqs.clone(),
