@@ -102,7 +102,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let normalised = contact.initial_slope * gamma / mu0; // Gamma_2, Eq 12
     let max_creepage = args.max_creepage.unwrap_or(3.0 * gamma.abs());
     if !(max_creepage.is_finite() && max_creepage > 0.0) {
-        return Err(CliError::Failure(format!(
+        return Err(CliError::Usage(format!(
             "--max-creepage: expected a positive creepage, found {max_creepage}"
         )));
     }

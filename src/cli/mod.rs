@@ -98,6 +98,9 @@ pub enum CliError {
     /// Bad input.
     #[error(transparent)]
     Input(#[from] ProblemError),
+    /// A bad command-line argument: the option, what was expected and what was found.
+    #[error("{0}")]
+    Usage(String),
     /// Anything else.
     #[error("{0}")]
     Failure(String),
@@ -106,7 +109,7 @@ pub enum CliError {
 impl CliError {
     fn exit_code(&self) -> ExitCode {
         match self {
-            CliError::Input(_) => ExitCode::from(2),
+            CliError::Input(_) | CliError::Usage(_) => ExitCode::from(2),
             CliError::Failure(_) => ExitCode::from(1),
         }
     }

@@ -74,8 +74,8 @@ fn run_designs(model: &Model, dir: &Path) -> Result<(Vec<Subject>, Vec<Recommend
         let (Some((index, _)), Some(v0), Some(f0)) =
             (model.actuator(&d.actuator), var("V0"), var("f0"))
         else {
-            return Err(CliError::Failure(format!(
-                "{}: design {} ({}) is not a catalogue entry with V0 and f0 of this problem",
+            return Err(CliError::Usage(format!(
+                "--designs {}: design {} ({}) is not a catalogue entry with V0 and f0 of this problem",
                 dir.display(),
                 d.name,
                 d.actuator

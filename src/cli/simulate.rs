@@ -131,6 +131,28 @@ fn describe(o: &DesignOutcome) -> String {
 /// Runs `simulate`.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let loaded = load(args.problem.as_ref())?;
+    // The command line is checked before the model is built (half a minute of work).
+    if let Some(name) = &args.actuator {
+        if !loaded.problem.actuators.contains(name) {
+            return Err(CliError::Usage(format!(
+                "--actuator: expected a catalogue entry of {} ({:?}), found {name:?}",
+                loaded.source.name.display(),
+                loaded.problem.actuators.names()
+            )));
+        }
+    }
+    if !(args.amplitude.is_finite() && args.amplitude >= 0.0) {
+        return Err(CliError::Usage(format!(
+            "--amplitude: expected a voltage amplitude V0 >= 0 in V, found {}",
+            args.amplitude
+        )));
+    }
+    if !(args.frequency.is_finite() && args.frequency > 0.0) {
+        return Err(CliError::Usage(format!(
+            "--frequency: expected a positive dither frequency f0 in Hz, found {}",
+            args.frequency
+        )));
+    }
     let model = super::build_model(&loaded)?;
     let (record_start, started) = RunRecord::start(&loaded.hash, loaded.problem.seed);
     let mut record = record_start;

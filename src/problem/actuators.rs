@@ -410,6 +410,15 @@ impl ActuatorCatalogue {
     }
 
     pub(super) fn validate(&self, v: &mut Validator) {
+        if self.entry.is_empty() {
+            // Every study chooses among the catalogue's entries; without one there is
+            // nothing to design (the no-control baseline is part of every study).
+            v.fail(
+                "entry",
+                "at least one [[actuators.entry]] (a wheel_patches or rail_stack set)",
+                "an empty catalogue",
+            );
+        }
         for (i, entry) in self.entry.iter().enumerate() {
             v.item("entry", i, |v| {
                 let name = entry.name();

@@ -142,6 +142,71 @@ impl Problem {
             });
         }
         self.design.validate_against(&self.actuators, v);
+        self.validate_patches_on_web(v);
+        let w = &self.wheel;
+        if w.modal_file.is_none() && w.lowest_nodal_diameters > w.mesh.max_nodal_diameters {
+            v.section("wheel", |v| {
+                v.fail(
+                    "lowest_nodal_diameters",
+                    format!(
+                        "at most mesh.max_nodal_diameters = {} (the solver computes no mode \
+                         with more)",
+                        w.mesh.max_nodal_diameters
+                    ),
+                    w.lowest_nodal_diameters,
+                )
+            });
+        }
+    }
+
+    /// Wheel patches must lie on the web: between the hub and the rim of the built-in
+    /// section, or at least inside the rolling radius of any other wheel.
+    fn validate_patches_on_web(&self, v: &mut Validator) {
+        let w = &self.wheel;
+        let built_in = w.modal_file.is_none() && w.geometry.blocks.is_empty();
+        let (web_inner, web_outer) = if built_in {
+            (
+                w.geometry.hub_radius,
+                w.rolling_radius - w.geometry.rim_thickness,
+            )
+        } else {
+            (0.0, w.rolling_radius)
+        };
+        // The case study puts its patches exactly at the web-rim junction.
+        let tolerance = 1e-9;
+        for (i, entry) in self.actuators.entry.iter().enumerate() {
+            let actuators::ActuatorInput::WheelPatches(patch) = entry else {
+                continue;
+            };
+            v.section("actuators", |v| {
+                v.item("entry", i, |v| {
+                    if patch.outer_radius > web_outer + tolerance {
+                        v.fail(
+                            "outer_radius",
+                            format!(
+                                "a patch on the web, at most {web_outer:.4} m from the axis ({})",
+                                if built_in {
+                                    "rolling_radius - geometry.rim_thickness"
+                                } else {
+                                    "the rolling radius"
+                                }
+                            ),
+                            format!("{} m", patch.outer_radius),
+                        );
+                    }
+                    if patch.inner_radius < web_inner - tolerance {
+                        v.fail(
+                            "inner_radius",
+                            format!(
+                                "a patch on the web, at least {web_inner:.4} m from the axis \
+                                 (geometry.hub_radius)"
+                            ),
+                            format!("{} m", patch.inner_radius),
+                        );
+                    }
+                })
+            });
+        }
     }
 
     /// The highest frequency the time step must resolve: the top of the analysis band or the

@@ -38,6 +38,16 @@ pub struct Curve {
     pub length: Option<f64>,
 }
 
+/// Speeds the model is for, km/h: from walking pace (below it the pass-by and the contact
+/// transit time 2a/V grow without bound) to the top of high-speed running; curve squeal is
+/// heard at 5-150 km/h.
+pub const SPEED_RANGE_KMH: [f64; 2] = [1.0, 400.0];
+
+/// Wheel loads the contact model is for, N: 1 kN (well below an empty light-rail wheel's
+/// 15 kN; the Hertz patch is then a few mm across) to 500 kN (twice the wheel load of a
+/// 50 t axle).
+pub const NORMAL_FORCE_RANGE_N: [f64; 2] = [1e3, 5e5];
+
 impl OperatingPoint {
     /// Vehicle speed V, m/s.
     pub fn speed(&self) -> f64 {
@@ -51,8 +61,10 @@ impl OperatingPoint {
     }
 
     pub(super) fn validate(&self, v: &mut Validator) {
-        v.positive("speed_kmh", self.speed_kmh, "km/h");
-        v.positive("normal_force", self.normal_force, "N");
+        let [lo, hi] = SPEED_RANGE_KMH;
+        v.in_range("speed_kmh", self.speed_kmh, lo, hi, "km/h");
+        let [lo, hi] = NORMAL_FORCE_RANGE_N;
+        v.in_range("normal_force", self.normal_force, lo, hi, "N");
         if v.finite("lateral_creepage", self.lateral_creepage, "(dimensionless)")
             && !(self.lateral_creepage.abs() > 0.0 && self.lateral_creepage.abs() < 0.5)
         {

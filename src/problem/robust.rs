@@ -107,9 +107,16 @@ impl Variation {
 
     /// Checks the given values: positive and finite where a physical quantity must be.
     pub fn validate(&self, v: &mut Validator) {
+        use super::operating::{NORMAL_FORCE_RANGE_N, SPEED_RANGE_KMH};
+        for (key, value, [lo, hi], unit) in [
+            ("speed_kmh", self.speed_kmh, SPEED_RANGE_KMH, "km/h"),
+            ("normal_force", self.normal_force, NORMAL_FORCE_RANGE_N, "N"),
+        ] {
+            if let Some(x) = value {
+                v.in_range(key, x, lo, hi, unit);
+            }
+        }
         let positive = [
-            ("speed_kmh", self.speed_kmh, "km/h"),
-            ("normal_force", self.normal_force, "N"),
             ("lateral_creepage", self.lateral_creepage, "(dimensionless)"),
             ("mu_static", self.mu_static, "(dimensionless)"),
             (

@@ -199,9 +199,10 @@ impl TrackInput {
             let s = &self.vertical;
             v.positive("pad_stiffness", s.pad_stiffness, "N/m");
             v.non_negative("pad_damping", s.pad_damping, "N s/m");
-            v.non_negative("sleeper_mass", s.sleeper_mass, "kg");
+            v.positive("sleeper_mass", s.sleeper_mass, "kg");
             v.positive("ballast_stiffness", s.ballast_stiffness, "N/m");
             v.non_negative("ballast_damping", s.ballast_damping, "N s/m");
+            undamped_support(v, s.pad_damping + s.ballast_damping);
         });
         v.section("lateral", |v| {
             let s = &self.lateral;
@@ -217,9 +218,10 @@ impl TrackInput {
                 s.pad_rotational_damping,
                 "N m s/rad",
             );
-            v.non_negative("sleeper_mass", s.sleeper_mass, "kg");
+            v.positive("sleeper_mass", s.sleeper_mass, "kg");
             v.positive("ballast_stiffness", s.ballast_stiffness, "N/m");
             v.non_negative("ballast_damping", s.ballast_damping, "N s/m");
+            undamped_support(v, s.pad_damping + s.ballast_damping);
         });
         if let SupportDamping::Hysteretic {
             reference_angular_frequency,
@@ -235,8 +237,8 @@ impl TrackInput {
         }
         v.section("model", |v| {
             let m = &self.model;
-            if m.frequency_points < 16 {
-                v.fail("frequency_points", "at least 16 points", m.frequency_points);
+            if !(16..=10_000).contains(&m.frequency_points) {
+                v.fail("frequency_points", "16 to 10000 points", m.frequency_points);
             }
             v.in_range(
                 "elements_per_wavelength",
@@ -277,8 +279,8 @@ impl TrackInput {
             );
             v.increasing_range("emphasis_hz", f.emphasis_hz[0], f.emphasis_hz[1], "Hz");
             v.in_range("outside_weight", f.outside_weight, 0.0, 1.0, "1");
-            if f.max_order == 0 {
-                v.fail("max_order", "at least 1 term", 0);
+            if !(1..=1000).contains(&f.max_order) {
+                v.fail("max_order", "1 to 1000 terms", f.max_order);
             }
             if f.relocation_passes > 1000 {
                 v.fail("relocation_passes", "0 to 1000 passes", f.relocation_passes);
@@ -299,5 +301,18 @@ impl TrackInput {
                 "dB",
             );
         });
+    }
+}
+
+/// A support (pad and ballast) without any damping: its rail-on-pad and sleeper resonances
+/// would be undamped, which no track is and the passive fit cannot represent. Reported at
+/// the pad's damping, the usual one to give.
+fn undamped_support(v: &mut Validator, total_damping: f64) {
+    if total_damping == 0.0 {
+        v.fail(
+            "pad_damping",
+            "some damping in the support (pad_damping or ballast_damping > 0, N s/m)",
+            "0 for both",
+        );
     }
 }

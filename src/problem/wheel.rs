@@ -294,15 +294,17 @@ impl WheelInput {
             );
         }
         v.section("damping", |v| {
-            v.in_range("n0", self.damping.n0, 0.0, 0.5, "(dimensionless)");
-            v.in_range("n1", self.damping.n1, 0.0, 0.5, "(dimensionless)");
-            v.in_range(
-                "n2_and_above",
-                self.damping.n2_and_above,
-                0.0,
-                0.5,
-                "(dimensionless)",
-            );
+            // Zero damping is no wheel: every mode would ring for ever, and a squeal's limit
+            // cycle is set by the balance of the friction's input with this loss.
+            for (key, value) in [
+                ("n0", self.damping.n0),
+                ("n1", self.damping.n1),
+                ("n2_and_above", self.damping.n2_and_above),
+            ] {
+                if v.finite(key, value, "(dimensionless)") && !(value > 0.0 && value <= 0.5) {
+                    v.fail(key, "a damping in (0, 0.5] (dimensionless)", value);
+                }
+            }
         });
         v.positive("contact_offset", self.contact_offset, "m");
         if self.geometry.blocks.is_empty() && self.contact_offset > self.geometry.rim_width {
