@@ -11,6 +11,7 @@ mod case_study_regression;
 mod case_study_squeal;
 mod contact;
 mod effort_objective;
+mod input_refusals;
 mod listener;
 mod metrics;
 mod optimiser_fronts;

@@ -60,7 +60,10 @@ fn negative_force_names_file_line_field_and_unit() {
     let line = line_of(&text, "normal_force = -67.8e3");
     assert!(msg.starts_with(&format!("edited.toml:{line}:")), "{msg}");
     assert!(msg.contains("operating.normal_force"), "{msg}");
-    assert!(msg.contains("within [1000, 500000]") && msg.contains(" N"), "{msg}");
+    assert!(
+        msg.contains("within [1000, 500000]") && msg.contains(" N"),
+        "{msg}"
+    );
     assert!(msg.contains("-67800"), "{msg}");
 }
 
