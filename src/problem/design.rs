@@ -134,19 +134,19 @@ impl OptimiserInput {
             }
         };
         at_least(v, "max_evaluations", self.max_evaluations, 1);
-        at_least(
-            v,
-            "initial_samples_per_variable",
-            self.initial_samples_per_variable,
-            1,
-        );
-        at_least(
-            v,
-            "subproblems_per_category",
-            self.subproblems_per_category,
-            1,
-        );
-        at_least(v, "anchor_starts", self.anchor_starts, 1);
+        // The start designs are drawn and held at once: bounded by what a search can use.
+        for (key, value) in [
+            (
+                "initial_samples_per_variable",
+                self.initial_samples_per_variable,
+            ),
+            ("subproblems_per_category", self.subproblems_per_category),
+            ("anchor_starts", self.anchor_starts),
+        ] {
+            if !(1..=1000).contains(&value) {
+                v.fail(key, "a count of 1 to 1000", value);
+            }
+        }
         v.non_negative("max_wall_time_s", self.max_wall_time_s, "s");
         v.non_negative(
             "convergence_tolerance",
