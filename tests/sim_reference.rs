@@ -243,7 +243,7 @@ fn rail_mobility_enters_as_in_the_characteristic_equation() {
     );
 }
 
-// ---- friction memory (src/contact/memory.rs) ----
+// Friction memory (src/contact/memory.rs).
 
 /// The damping ratio at which the one-mode wheel on a rigid rail is neutrally stable when
 /// the friction lags by `tau`: with `g = 2 omega zeta_f` (zeta_f the friction's negative

@@ -539,7 +539,7 @@ impl Model {
     }
 }
 
-// ---- stack rows: per-stack elongation and the wheel passing the row ----
+// Stack rows: per-stack elongation and the wheel passing the row.
 impl Model {
     /// The limits of a run of a stack row at passing position `position`, with the
     /// elongation of the worst stack (computed after the run from the recorded contact
@@ -656,7 +656,6 @@ impl Model {
         (out, pressure, outcome)
     }
 }
-// ---- end stack rows ----
 
 /// The tones of a band-limited random drive, as the simulation steps them; `None` for the
 /// sine of Eq 18.

@@ -415,7 +415,7 @@ fn build_actuator(
                 row: None,
             })
         }
-        // ---- stack rows: the stacks in the FE at their positions ----
+        // Stack rows: the stacks in the FE at their positions.
         // A stack at the contact (the paper's case) stays the lumped spring and force below.
         Actuator::RailStack(stack) if !stack.at_contact() => {
             let row =
@@ -435,7 +435,6 @@ fn build_actuator(
                 Arc::clone(far_field),
             ))
         }
-        // ---- end stack rows ----
         Actuator::RailStack(stack) => {
             let track = match &stack.rod {
                 // The rod's dynamic stiffness at the contact, its resonances and its mass
@@ -467,7 +466,6 @@ fn build_actuator(
     }
 }
 
-// ---- stack rows ----
 /// The catalogue entry of a stack row built in the rail FE (its nominal position's track is
 /// the entry's track). Public so that a study can put a row at the contact on this path too.
 pub fn row_actuator(
@@ -489,4 +487,3 @@ pub fn row_actuator(
         row: Some(row),
     }
 }
-// ---- end stack rows ----

@@ -30,7 +30,6 @@ use super::system::CoupledSystem;
 use crate::actuator::{PatchRotation, RotationStepper};
 use crate::contact::{FrictionLaw, FrictionMemory};
 
-// ---- patch rotation ----
 /// Moves the rotating patch inputs one step on: each listed wheel block's input per volt and
 /// the dither sensitivities (`fixed`: the sums over the blocks not listed).
 #[inline]
@@ -52,7 +51,6 @@ fn rotate_patches(
     s.disp_vert_dither = disp_vert;
     s.disp_lat_dither = disp_lat;
 }
-// ---- end patch rotation ----
 
 thread_local! {
     /// Each thread's modal-acceleration ring, kept between runs (see [`simulate`]).
@@ -74,7 +72,7 @@ pub fn simulate<F: FrictionLaw>(
     simulate_with(system, friction, settings, None)
 }
 
-// ---- patch rotation (src/actuator/rotation.rs) ----
+// Patch rotation (src/actuator/rotation.rs).
 /// [`simulate`] with wheel patches that turn with the wheel: the modes listed in `rotation`
 /// take its time-varying inputs per volt instead of their `dither_input` (the others keep
 /// theirs; indices past the wheel's modes are ignored). `None` is [`simulate`].
@@ -87,7 +85,6 @@ pub fn simulate_with<F: FrictionLaw>(
     let h = settings.time_step();
     let mut wheel = Body::new(&system.wheel, h);
     let mut track = Body::new(&system.track, h);
-    // ---- patch rotation ----
     let mut rotation = rotation.map(|r| r.stepper(h));
     let mut fixed_dither = [0.0; 3];
     if let Some(r) = rotation.as_ref() {
@@ -100,7 +97,6 @@ pub fn simulate_with<F: FrictionLaw>(
         });
         wheel.refresh_dither_sensitivities();
     }
-    // ---- end patch rotation ----
     let mut sw = wheel.sensitivities;
     let sr = track.sensitivities;
 
@@ -184,11 +180,10 @@ pub fn simulate_with<F: FrictionLaw>(
         };
         let fw = wheel.sweep(lateral_dyn + extra_lateral, -normal_dyn, drive);
         let fr = track.sweep(-(lateral_dyn + extra_lateral), normal_dyn, drive);
-        // ---- patch rotation: the inputs at the end of the step ----
+        // Patch rotation: the inputs at the end of the step.
         if let Some(r) = rotation.as_mut() {
             rotate_patches(r, &mut wheel, &mut sw, fixed_dither);
         }
-        // ---- end patch rotation ----
         // Known parts of the end-of-step contact quantities.
         let lat_ext = extra_end;
         let v2w0 = fw.lateral_velocity + sw.vel_lat_lat * lat_ext + sw.vel_lat_dither * drive_end;

@@ -93,7 +93,6 @@ pub struct DitherDrive {
     /// excitation for reference models with a rigid rail (Thomsen's setting). Zero for the
     /// physical actuators, which act through `dither_input`.
     pub rail_velocity_per_volt: f64,
-    // ---- stack rows ----
     /// Known lateral rail displacement at the contact per volt of AC drive from rail stacks
     /// away from the contact, m/V: `[Re, Im]` of H_c,row(f0) K_A n_p d33, so that the motion
     /// is V0 (Re sin + Im cos)(2 pi f0 t) (the steady response of the linear rail to the
@@ -102,7 +101,6 @@ pub struct DitherDrive {
     pub rail_displacement_per_volt: [f64; 2],
     /// Raised-cosine start-up of that motion, s (0: none).
     pub rail_ramp_time: f64,
-    // ---- end stack rows ----
     /// The tones of a band-limited random (multisine) drive
     /// ([`crate::actuator::drive::RandomDither`]); `None`: the sine V0 sin(2 pi f0 t).
     pub tones: Option<std::sync::Arc<[DriveTone]>>,
@@ -155,7 +153,6 @@ impl DitherDrive {
         (r * y, r * v + 0.5 * a * rs * y)
     }
 }
-// ---- end stack rows ----
 
 /// The whole coupled system.
 #[derive(Debug, Clone, PartialEq)]

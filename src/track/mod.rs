@@ -195,7 +195,7 @@ impl TrackModel {
         self.with_lateral_receptance(input, lateral_receptance, bare.clone())
     }
 
-    // ---- stack rows: a lateral receptance computed elsewhere ----
+    // Stack rows: a lateral receptance computed elsewhere.
     /// The same track with the lateral model refitted to `lateral_receptance` (m/N, on any
     /// grid inside the band; e.g. the FE with a row of stack springs at their positions,
     /// [`transfer`]), whose receptance without the springs is `without_spring`. The vertical
@@ -218,7 +218,6 @@ impl TrackModel {
         model.report.lateral = lreport;
         Ok(model)
     }
-    // ---- end stack rows ----
 
     /// Transfer receptance from the contact to the key node (whole or half bay) nearest
     /// `distance` along the rail (m), with the distance used; `None` for an imported
