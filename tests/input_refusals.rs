@@ -374,3 +374,23 @@ fn bad_simulate_arguments_exit_2_before_the_model_is_built() {
         assert_eq!(std::fs::read_dir(dir.path()).expect("dir").count(), 0);
     }
 }
+
+/// `dither-opt check | head -1`: a reader that goes away ends the output quietly (exit 0,
+/// no panic), as for any Unix filter.
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    for args in [&["check"][..], &["check", "--json"][..], &["contact"][..]] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_dither-opt"))
+            .args(args)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("the binary runs");
+        // Closing the read end before the first write: every write then fails with EPIPE.
+        drop(child.stdout.take());
+        let out = child.wait_with_output().expect("waits");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
+    }
+}

@@ -44,31 +44,31 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         super::print_json(&value)?;
         return Ok(());
     }
-    println!(
+    say!(
         "# {} : ok (sha256 {})",
         loaded.source.name.display(),
         loaded.hash
     );
-    println!("# derived: speed V = {:.4} m/s, slip velocity |gamma_2 V| = {:.5} m/s, minimum sample rate {:.0} Hz",
+    say!("# derived: speed V = {:.4} m/s, slip velocity |gamma_2 V| = {:.5} m/s, minimum sample rate {:.0} Hz",
         p.operating.speed(), p.operating.slip_velocity(), p.minimum_sample_rate());
     if let Some(table) = &files.modal {
-        println!(
+        say!(
             "# wheel.modal_file: {} modes, face block at {} radii",
             table.rows.len(),
             table.face_radii.len()
         );
     }
     if let Some(r) = &files.receptance {
-        println!(
+        say!(
             "# track.receptance_file: {} frequencies",
             receptance_points(r)
         );
     }
     for d in &demands {
-        println!("# estimate: {}", d.describe());
+        say!("# estimate: {}", d.describe());
     }
     let text = toml::to_string_pretty(p).map_err(super::failure)?;
-    println!("{text}");
+    say!("{text}");
     Ok(())
 }
 

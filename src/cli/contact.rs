@@ -149,27 +149,27 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         super::print_json(&value)?;
         return Ok(());
     }
-    println!(
+    say!(
         "# {} : contact at the operating point",
         loaded.source.name.display()
     );
-    println!("semi-axis a (rolling)      {:10.4} mm", patch.a * 1e3);
-    println!("semi-axis b (lateral)      {:10.4} mm", patch.b * 1e3);
-    println!("a/b                        {:10.4}", contact.a_over_b());
-    println!(
+    say!("semi-axis a (rolling)      {:10.4} mm", patch.a * 1e3);
+    say!("semi-axis b (lateral)      {:10.4} mm", patch.b * 1e3);
+    say!("a/b                        {:10.4}", contact.a_over_b());
+    say!(
         "approach delta             {:10.4} um",
         patch.approach * 1e6
     );
-    println!("Hertz stiffness k_H        {:10.4e} N/m", patch.stiffness);
-    println!(
+    say!("Hertz stiffness k_H        {:10.4e} N/m", patch.stiffness);
+    say!(
         "peak pressure p0           {:10.1} MPa",
         patch.peak_pressure * 1e-6
     );
-    println!(
+    say!(
         "shear modulus G            {:10.2} GPa",
         contact.shear_modulus * 1e-9
     );
-    println!(
+    say!(
         "Kalker C22 (nu = {:.3})     {:10.4}{}",
         contact.poisson_ratio,
         contact.kalker.c22,
@@ -179,26 +179,26 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             ""
         }
     );
-    println!("static friction mu_stat    {:10.4}", contact.mu_static);
-    println!("friction law               {}", contact.friction.name());
+    say!("static friction mu_stat    {:10.4}", contact.mu_static);
+    say!("friction law               {}", contact.friction.name());
     match contact.friction_memory {
-        Some(tau) => println!(
+        Some(tau) => say!(
             "friction memory tau        {:10.4} ms  (mu_0 lags the slip speed; fades above {:.0} Hz)",
             tau * 1e3,
             1.0 / (std::f64::consts::TAU * tau)
         ),
-        None => println!("friction memory            none (instantaneous law)"),
+        None => say!("friction memory            none (instantaneous law)"),
     }
-    println!("initial slope G C22 ab/N   {:10.2}", contact.initial_slope);
-    println!("creepage gamma_2           {:10.4e}", gamma);
-    println!(
+    say!("initial slope G C22 ab/N   {:10.2}", contact.initial_slope);
+    say!("creepage gamma_2           {:10.4e}", gamma);
+    say!(
         "slip velocity gamma_2 V    {:10.4} m/s",
         gamma * contact.speed
     );
-    println!("Gamma_2 (Eq 12)            {:10.4}", normalised);
-    println!("mu_0 (Eq 11)               {:10.4}", mu0);
-    println!("mu_2 (Eq 10)               {:10.4}", mu);
-    println!(
+    say!("Gamma_2 (Eq 12)            {:10.4}", normalised);
+    say!("mu_0 (Eq 11)               {:10.4}", mu0);
+    say!("mu_2 (Eq 10)               {:10.4}", mu);
+    say!(
         "slope d mu/d gamma_2       {:10.4}  ({})",
         slope,
         if slope < 0.0 {
@@ -208,21 +208,27 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
     );
     for w in &contact.warnings {
-        println!("warning: {w}");
+        say!("warning: {w}");
     }
-    println!();
-    println!(
+    say!();
+    say!(
         "{:>12} {:>12} {:>10} {:>12}",
-        "gamma_2", "slip m/s", "mu_2", "d mu/d gamma"
+        "gamma_2",
+        "slip m/s",
+        "mu_2",
+        "d mu/d gamma"
     );
     for q in &points {
-        println!(
+        say!(
             "{:12.4e} {:12.4e} {:10.5} {:12.4}",
-            q.creepage, q.slip_velocity, q.mu, q.slope
+            q.creepage,
+            q.slip_velocity,
+            q.mu,
+            q.slope
         );
     }
     if let Some(path) = &args.curve {
-        println!("# curve written to {}", path.display());
+        say!("# curve written to {}", path.display());
     }
     Ok(())
 }

@@ -8,6 +8,15 @@ use clap::{Parser, Subcommand};
 
 use dither_opt::problem::{LoadedProblem, ProblemError};
 
+/// `println!` for a command's output: a closed pipe (`dither-opt modes | head`) ends the output
+/// quietly instead of panicking, as for any Unix filter.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout().lock(), $($arg)*);
+    }};
+}
+
 mod check;
 mod contact;
 mod modes;
@@ -137,7 +146,7 @@ pub fn build_model(loaded: &LoadedProblem) -> Result<dither_opt::model::Model, C
 /// Prints a value as pretty JSON on standard output (the `--json` of every command).
 pub fn print_json(value: &impl serde::Serialize) -> Result<(), CliError> {
     let text = serde_json::to_string_pretty(value).map_err(failure)?;
-    println!("{text}");
+    say!("{text}");
     Ok(())
 }
 

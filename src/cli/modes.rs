@@ -64,17 +64,24 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         super::print_json(&value)?;
         return Ok(());
     }
-    println!(
+    say!(
         "# wheel modes up to {band_top:.0} Hz ({source}; band top = max(radiation.band_hz[1], \
          design.frequency_hz[1]), capped at 20 kHz)"
     );
-    println!("# cos(n theta) member of each pair (antinode at the contact); rotation neglected");
-    println!(
+    say!("# cos(n theta) member of each pair (antinode at the contact); rotation neglected");
+    say!(
         "{:>4} {:>10} {:>3} {:>3} {:<16} {:>12} {:>12} {:>9}",
-        "#", "f (Hz)", "n", "m", "family", "m_lat (kg)", "m_vert (kg)", "zeta"
+        "#",
+        "f (Hz)",
+        "n",
+        "m",
+        "family",
+        "m_lat (kg)",
+        "m_vert (kg)",
+        "zeta"
     );
     for (k, m) in model.modes.iter().enumerate() {
-        println!(
+        say!(
             "{:>4} {:>10.1} {:>3} {:>3} {:<16} {:>12} {:>12} {:>9.1e}",
             k + 1,
             m.natural_frequency,

@@ -30,7 +30,7 @@ pub struct CompareArgs {
 pub fn run_report(args: &ReportArgs) -> Result<(), CliError> {
     let data = read_report_data(&args.dir).map_err(failure)?;
     let files = write_report(&args.dir, &data).map_err(failure)?;
-    println!("rebuilt {} files in {}", files.len(), args.dir.display());
+    say!("rebuilt {} files in {}", files.len(), args.dir.display());
     Ok(())
 }
 
@@ -47,6 +47,6 @@ pub fn run_compare(args: &CompareArgs) -> Result<(), CliError> {
     let comparison = compare(&a, &label(&args.first), &b, &label(&args.second)).map_err(failure)?;
     let dir = args.out.clone().unwrap_or_else(|| args.first.clone());
     let files = write_comparison(&dir, &comparison).map_err(failure)?;
-    println!("{} files in {}", files.len(), dir.display());
+    say!("{} files in {}", files.len(), dir.display());
     Ok(())
 }

@@ -137,20 +137,20 @@ pub fn study_with_progress(
 
 fn print_tables(study: &SensitivityStudy) {
     for (i, s) in study.subjects.iter().enumerate() {
-        println!("{}:", s.label);
+        say!("{}:", s.label);
         let (headers, rows) = table::subject_table(study, i);
         print!("{}", table::text_table(&headers, &rows));
-        println!();
+        say!();
     }
     let flags = study.flags();
     if flags.is_empty() {
-        println!(
+        say!(
             "no recommendation flips (tolerance {} dB)",
             study.flip_tolerance_db
         );
     }
     for f in flags {
-        println!("flag: {f}");
+        say!("flag: {f}");
     }
 }
 
@@ -186,9 +186,10 @@ pub fn run(args: &Args, quiet: bool) -> Result<(), CliError> {
             ))?;
         } else {
             print_tables(study);
-            println!(
+            say!(
                 "{} evaluations in {:.1} s",
-                study.evaluations, record.wall_time_s
+                study.evaluations,
+                record.wall_time_s
             );
         }
         if let Some(dir) = &args.out {

@@ -251,11 +251,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         super::print_json(&value)?;
         return Ok(());
     }
-    println!("{}", describe(&baseline));
+    say!("{}", describe(&baseline));
     if let Some(d) = &design {
-        println!("{}", describe(d));
+        say!("{}", describe(d));
         if let (Some(b), Some(m)) = (&baseline.metrics, &d.metrics) {
-            println!(
+            say!(
                 "  reduction: peak {:.1} dB, total {:.1} dB, total(A) {:.1} dB",
                 b.peak_spl_db - m.peak_spl_db,
                 b.total_spl_db - m.total_spl_db,
@@ -264,7 +264,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
     }
     for (label, r) in &judged {
-        println!(
+        say!(
             "{label} over {} conditions: {} {:.1} dB / {:.1} dB; {}",
             r.conditions.len(),
             r.statistic,
@@ -274,7 +274,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         );
         for c in &r.conditions {
             let level = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.1}"));
-            println!(
+            say!(
                 "  {:<12} {:>6} {:>6} dB  {:<9} {}",
                 c.name,
                 level(c.peak_spl_db),

@@ -27,13 +27,17 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         super::print_json(&report)?;
         return Ok(());
     }
-    println!(
+    say!(
         "friction mu = {:.4}, slope d mu/d gamma_2 = {:.4} at the operating point",
-        report.friction_coefficient, report.friction_slope
+        report.friction_coefficient,
+        report.friction_slope
     );
-    println!(
+    say!(
         "{:>12} {:>14} {:>12} {:>8}  mode (largest wheel share)",
-        "f (Hz)", "sigma (1/s)", "zeta", "wheel %"
+        "f (Hz)",
+        "sigma (1/s)",
+        "zeta",
+        "wheel %"
     );
     let shown = if args.all {
         report.eigenvalues.len()
@@ -51,7 +55,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 )
             })
             .unwrap_or_default();
-        println!(
+        say!(
             "{:>12.2} {:>14.4} {:>12.2e} {:>8.1}  {}",
             e.frequency,
             e.growth_rate,
@@ -65,7 +69,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         );
     }
     let unstable = report.unstable().count();
-    println!(
+    say!(
         "{unstable} unstable eigenvalue(s): squeal {}",
         if unstable > 0 {
             "predicted"

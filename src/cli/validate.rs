@@ -504,7 +504,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     out.write_json("known-optima.json", &known)
         .map_err(failure)?;
     out.commit().map_err(failure)?;
-    println!("{}", markdown(&data));
+    say!("{}", markdown(&data));
     Ok(())
 }
 
