@@ -159,7 +159,9 @@ pub fn run(args: &Args, quiet: bool) -> Result<(), CliError> {
     let loaded = load(args.problem.as_ref())?;
     let mut settings = Settings::default();
     if let Some(keys) = &args.factors {
-        settings = settings.with_factor_keys(keys).map_err(failure)?;
+        settings = settings
+            .with_factor_keys(keys)
+            .map_err(|e| CliError::Usage(format!("--factors: {e}")))?;
     }
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
@@ -241,7 +243,9 @@ pub fn of_run(
 ) -> Result<Option<SensitivityRecord>, CliError> {
     let mut settings = Settings::default();
     if let Some(keys) = &args.sensitivity_factors {
-        settings = settings.with_factor_keys(keys).map_err(failure)?;
+        settings = settings
+            .with_factor_keys(keys)
+            .map_err(|e| CliError::Usage(format!("--sensitivity-factors: {e}")))?;
     }
     if args.no_sensitivity || !settings.in_run {
         return Ok(None);
