@@ -129,11 +129,16 @@ fn check_reads_and_refuses_every_bad_modal_file() {
         ("nan.csv", &format!("nan.csv:{nan_line}:") as &str),
         ("ragged.csv", "ragged.csv:"),
     ] {
-        let (code, err) = check_in(d, &with_modal_file(file));
-        assert_eq!(code, Some(2), "{file}: {err}");
-        assert!(err.contains(says), "{file}: {err}");
-        assert!(err.contains("wheel.modal_file"), "{file}: {err}");
+        assert_check_refuses(d, &with_modal_file(file), "wheel.modal_file", says);
     }
+}
+
+/// `check` of `text` in `dir` exits 2 naming the key and saying `says`.
+fn assert_check_refuses(dir: &Path, text: &str, key: &str, says: &str) {
+    let (code, err) = check_in(dir, text);
+    assert_eq!(code, Some(2), "{says}: {err}");
+    assert!(err.contains(says), "{says}: {err}");
+    assert!(err.contains(key), "{says}: {err}");
 }
 
 #[test]
@@ -183,10 +188,8 @@ fn check_reads_and_refuses_every_bad_receptance_file() {
         ("non-monotone.csv", "non-monotone.csv:7:"),
         ("ragged.csv", "ragged.csv:8:"),
     ] {
-        let (code, err) = check_in(d, &with_receptance_file(file));
-        assert_eq!(code, Some(2), "{file}: {err}");
-        assert!(err.contains(says), "{file}: {err}");
-        assert!(err.contains("track.receptance_file"), "{file}: {err}");
+        let text = with_receptance_file(file);
+        assert_check_refuses(d, &text, "track.receptance_file", says);
     }
 }
 
