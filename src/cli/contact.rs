@@ -1,7 +1,6 @@
 //! `dither-opt contact`: the contact at the operating point: Hertz patch, Kalker coefficient,
 //! static friction and the friction-creepage curve with its slope.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use dither_opt::contact::{Contact, FrictionLaw};
@@ -53,19 +52,8 @@ fn curve(contact: &Contact, max_creepage: f64, points: usize) -> Vec<CurvePoint>
         .collect()
 }
 
-/// Writes the curve to `path` through a temporary file in the same directory and a rename,
-/// so that a reader never sees half a file.
+/// Writes the curve to `path` atomically (the report layer's single-file writer).
 fn write_curve(path: &Path, points: &[CurvePoint]) -> Result<(), CliError> {
-    let fail = |e: std::io::Error| CliError::Failure(format!("{}: {e}", path.display()));
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "curve.csv".into());
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
     let mut text =
         String::from("creepage,slip_velocity_m_per_s,mu,slope_dmu_dgamma,saturation_mu0\n");
     for p in points {
@@ -74,14 +62,7 @@ fn write_curve(path: &Path, points: &[CurvePoint]) -> Result<(), CliError> {
             p.creepage, p.slip_velocity, p.mu, p.slope, p.saturation
         ));
     }
-    let mut file = std::fs::File::create(&tmp).map_err(fail)?;
-    file.write_all(text.as_bytes()).map_err(fail)?;
-    file.sync_all().map_err(fail)?;
-    drop(file);
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        fail(e)
-    })
+    dither_opt::report::single_file::write_atomically(path, text.as_bytes()).map_err(super::failure)
 }
 
 /// Runs `contact`.

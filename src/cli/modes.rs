@@ -33,8 +33,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             other => CliError::Failure(other.to_string()),
         })?;
     if let Some(path) = &args.csv {
-        std::fs::write(path, modal_file::write(&model.to_table()))
-            .map_err(|e| CliError::Failure(format!("{}: cannot write: {e}", path.display())))?;
+        let text = modal_file::write(&model.to_table());
+        dither_opt::report::single_file::write_atomically(path, text.as_bytes())
+            .map_err(super::failure)?;
     }
     let source = match &p.wheel.modal_file {
         Some(path) => format!("imported from {}", path.display()),

@@ -180,7 +180,11 @@ fn write_csv(
     ] {
         for (i, (&f, h)) in r.frequencies.iter().zip(&r.values).enumerate() {
             let g = m.receptance(f);
-            let decay = d.and_then(|d| d.get(i).copied()).unwrap_or(f64::NAN);
+            // No decay rate at this frequency: an empty cell, not NaN.
+            let decay = d
+                .and_then(|d| d.get(i).copied())
+                .filter(|x| x.is_finite())
+                .map_or(String::new(), |x| x.to_string());
             text.push_str(&format!(
                 "{name},{f},{},{},{},{},{decay}\n",
                 h.norm(),
@@ -190,10 +194,5 @@ fn write_csv(
             ));
         }
     }
-    // Atomic: write a temporary file next to the target, then rename.
-    let tmp = path.with_extension("csv.tmp");
-    let result = std::fs::File::create(&tmp)
-        .and_then(|mut f| f.write_all(text.as_bytes()).and_then(|_| f.sync_all()))
-        .and_then(|_| std::fs::rename(&tmp, path));
-    result.map_err(|e| CliError::Failure(format!("{}: cannot write: {e}", path.display())))
+    dither_opt::report::single_file::write_atomically(path, text.as_bytes()).map_err(super::failure)
 }

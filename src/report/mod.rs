@@ -34,6 +34,7 @@ pub mod output;
 pub mod plots;
 pub mod progress;
 pub mod sensitivity;
+pub mod single_file;
 pub mod validation;
 pub mod wav;
 
