@@ -156,7 +156,7 @@ fn emit(text: &str) {
 }
 
 fn write_csv(
-    path: &PathBuf,
+    path: &std::path::Path,
     model: &TrackModel,
     v_decay: Option<&[f64]>,
     l_decay: Option<&[f64]>,
