@@ -41,3 +41,6 @@ pub mod pareto;
 pub mod sensitivity;
 
 pub mod report;
+
+// Shared by every phase of a run: the stop request of Ctrl-C.
+pub mod interrupt;

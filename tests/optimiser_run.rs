@@ -2,9 +2,7 @@
 //! checkpoint, failed evaluations, known linear constraints, seed points, the cache, and
 //! the hypervolume against ZDT1's exact value.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
-
+use dither_opt::interrupt::Interrupt;
 use dither_opt::optimise::test_problems::{self, AnalyticProblem};
 use dither_opt::optimise::{
     optimise, Category, CheckpointOptions, Design, EvalState, Evaluation, Evaluator,
@@ -71,7 +69,7 @@ fn interrupt_and_resume_equal_an_uninterrupted_run() {
     let reference = run(&problem, 150);
 
     // Ctrl-C after the fifth batch: the run stops cleanly, the checkpoint holds it.
-    let stop = Arc::new(AtomicBool::new(false));
+    let stop = Interrupt::new();
     let flag = stop.clone();
     let first = optimise(
         &problem,
@@ -81,7 +79,7 @@ fn interrupt_and_resume_equal_an_uninterrupted_run() {
             checkpoint: Some(checkpoint.clone()),
             progress: Some(Box::new(move |p| {
                 if p.batch >= 5 {
-                    flag.store(true, Ordering::SeqCst);
+                    flag.request();
                 }
             })),
         },
@@ -90,7 +88,7 @@ fn interrupt_and_resume_equal_an_uninterrupted_run() {
     assert_eq!(first.stop_reason, StopReason::Interrupted);
     assert!(first.evaluations.len() < reference.evaluations.len());
 
-    stop.store(false, Ordering::SeqCst);
+    stop.clear();
     let resumed = optimise(
         &problem,
         RunOptions {

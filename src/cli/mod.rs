@@ -1,5 +1,6 @@
 //! Command-line interface: one subcommand per capability. Exit codes: 0 ok, 1 failure,
-//! 2 bad input.
+//! 2 bad input (a problem file, an option, an output dir in use or unusable, a file given
+//! to read), 130 a run cut short by Ctrl-C.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -92,12 +93,20 @@ enum Command {
     Track(track::Args),
 }
 
-/// Failure of a command: bad input (exit 2) or anything else (exit 1).
+/// Failure of a command: bad input (exit 2), an interrupt (exit 130) or anything else
+/// (exit 1).
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
-    /// Bad input.
+    /// A bad problem file.
     #[error(transparent)]
     Input(#[from] ProblemError),
+    /// Other bad input: an output location, a lock held, a file given to read; the message
+    /// names the path.
+    #[error("{0}")]
+    BadInput(String),
+    /// Ctrl-C cut the work short; the message says what was skipped and what was written.
+    #[error("{0}")]
+    Interrupted(String),
     /// Anything else.
     #[error("{0}")]
     Failure(String),
@@ -106,7 +115,8 @@ pub enum CliError {
 impl CliError {
     fn exit_code(&self) -> ExitCode {
         match self {
-            CliError::Input(_) => ExitCode::from(2),
+            CliError::Input(_) | CliError::BadInput(_) => ExitCode::from(2),
+            CliError::Interrupted(_) => ExitCode::from(run::INTERRUPTED_EXIT),
             CliError::Failure(_) => ExitCode::from(1),
         }
     }
@@ -115,6 +125,16 @@ impl CliError {
 /// Any error that is not bad input, as a [`CliError::Failure`] (exit code 1).
 pub(crate) fn failure(e: impl std::fmt::Display) -> CliError {
     CliError::Failure(e.to_string())
+}
+
+/// A report-layer error: bad input where it is the user's (a location, a lock, a file
+/// given to read), a failure otherwise.
+pub(crate) fn report_error(e: dither_opt::report::ReportError) -> CliError {
+    if e.is_bad_input() {
+        CliError::BadInput(e.to_string())
+    } else {
+        failure(e)
+    }
 }
 
 /// Loads the problem named on the command line, or the built-in case study.
@@ -168,7 +188,11 @@ pub fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {err}");
+            match &err {
+                // Not an error: what was asked for, reported as such.
+                CliError::Interrupted(message) => eprintln!("{message}"),
+                _ => eprintln!("error: {err}"),
+            }
             err.exit_code()
         }
     }

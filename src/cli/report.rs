@@ -3,9 +3,9 @@
 
 use std::path::PathBuf;
 
-use dither_opt::report::{compare, read_report_data, write_comparison, write_report};
+use dither_opt::report::{compare, read_report_data, write_comparison, write_report, OutputLock};
 
-use super::{failure, CliError};
+use super::{failure, report_error, CliError};
 
 /// Arguments of `report`.
 #[derive(Debug, clap::Args)]
@@ -26,18 +26,20 @@ pub struct CompareArgs {
     pub out: Option<PathBuf>,
 }
 
-/// Runs `report`.
+/// Runs `report`: the data are read and checked before anything is written, and the dir
+/// is locked against a run writing into it meanwhile.
 pub fn run_report(args: &ReportArgs) -> Result<(), CliError> {
-    let data = read_report_data(&args.dir).map_err(failure)?;
-    let files = write_report(&args.dir, &data).map_err(failure)?;
+    let data = read_report_data(&args.dir).map_err(report_error)?;
+    let _lock = OutputLock::acquire(&args.dir).map_err(report_error)?;
+    let files = write_report(&args.dir, &data).map_err(report_error)?;
     println!("rebuilt {} files in {}", files.len(), args.dir.display());
     Ok(())
 }
 
 /// Runs `compare`.
 pub fn run_compare(args: &CompareArgs) -> Result<(), CliError> {
-    let a = read_report_data(&args.first).map_err(failure)?;
-    let b = read_report_data(&args.second).map_err(failure)?;
+    let a = read_report_data(&args.first).map_err(report_error)?;
+    let b = read_report_data(&args.second).map_err(report_error)?;
     let label = |p: &PathBuf| {
         p.file_name().map_or_else(
             || p.display().to_string(),

@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use dither_opt::interrupt::Interrupt;
 use dither_opt::model::{DesignPoint, Model};
 use dither_opt::report::data::{Role, SensitivityRecord};
 use dither_opt::report::output::OutputDir;
@@ -67,7 +68,7 @@ pub fn paper_designs(model: &Model) -> Vec<Subject> {
 /// The recommended designs of an earlier run (from its report-data.json), with the designs
 /// recommended for lowest peak and lowest total SPL.
 fn run_designs(model: &Model, dir: &Path) -> Result<(Vec<Subject>, Vec<Recommended>), CliError> {
-    let data = read_report_data(dir).map_err(failure)?;
+    let data = read_report_data(dir).map_err(super::report_error)?;
     let mut subjects = vec![Subject::baseline()];
     for d in &data.designs {
         let var = |name: &str| d.variables.iter().find(|q| q.name == name).map(|q| q.value);
@@ -115,19 +116,31 @@ fn roles(
         .collect()
 }
 
-/// Runs the study with a progress bar (terminal only), returning it with its wall time.
+/// Runs the study with a progress bar (terminal only), returning it with its wall time;
+/// [`CliError::Interrupted`] once `interrupt` is requested.
 pub fn study_with_progress(
     model: &Model,
     settings: &Settings,
     subjects: &[Subject],
     recommended: &[Recommended],
     quiet: bool,
+    interrupt: &Interrupt,
 ) -> Result<SensitivityRecord, CliError> {
     let total = sensitivity::evaluation_count(settings, subjects);
     let progress = Progress::new(total as u64, quiet);
     let started = Instant::now();
-    let study = sensitivity::run(model, settings, subjects, recommended, &|| progress.inc(1))
-        .map_err(failure)?;
+    let study = sensitivity::run_interruptible(
+        model,
+        settings,
+        subjects,
+        recommended,
+        &|| progress.inc(1),
+        interrupt,
+    )
+    .map_err(|e| match e {
+        sensitivity::SensitivityError::Interrupted => CliError::Interrupted("sensitivity".into()),
+        other => failure(other),
+    })?;
     progress.finish("sensitivity done");
     Ok(SensitivityRecord {
         study,
@@ -177,7 +190,14 @@ pub fn run(args: &Args, quiet: bool) -> Result<(), CliError> {
             Some(dir) => run_designs(&model, dir)?,
             None => (paper_designs(&model), Vec::new()),
         };
-        let record = study_with_progress(&model, &settings, &subjects, &recommended, quiet)?;
+        let record = study_with_progress(
+            &model,
+            &settings,
+            &subjects,
+            &recommended,
+            quiet,
+            &Interrupt::new(),
+        )?;
         let study = &record.study;
         if args.json {
             super::print_json(&super::with_provenance(
@@ -230,13 +250,15 @@ pub struct RunArgs {
 
 /// The study of a run's recommended designs (`designs`: label and design, in report order;
 /// the lowest-peak and lowest-total recommendations are checked for flips), or `None` with
-/// `--no-sensitivity`. Logs its cost on stderr unless quiet.
+/// `--no-sensitivity`. Logs its cost on stderr unless quiet. [`CliError::Interrupted`]
+/// once `interrupt` is requested.
 pub fn of_run(
     model: &Model,
     designs: &[(String, DesignPoint)],
     recommended: &[dither_opt::report::data::Recommendation],
     args: &RunArgs,
     quiet: bool,
+    interrupt: &Interrupt,
 ) -> Result<Option<SensitivityRecord>, CliError> {
     let mut settings = Settings::default();
     if let Some(keys) = &args.sensitivity_factors {
@@ -259,7 +281,7 @@ pub fn of_run(
             sensitivity::evaluation_count(&settings, &subjects)
         );
     }
-    let record = study_with_progress(model, &settings, &subjects, &roles, quiet)?;
+    let record = study_with_progress(model, &settings, &subjects, &roles, quiet, interrupt)?;
     if !quiet {
         eprintln!(
             "sensitivity: {} evaluations in {:.1} s, {} flag(s)",

@@ -1,20 +1,20 @@
 //! The run: settings, stopping rules, progress, checkpoints, and the result handed to the
-//! report layer. The optimiser never writes result files; with checkpointing on, argmin's
-//! file checkpoint (one file in the directory the caller names) is the only thing written.
+//! report layer. The optimiser never writes result files; with checkpointing on, the
+//! checkpoint file ([`super::checkpoint`], one file in the directory the caller names) is
+//! the only thing written.
 
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use argmin::core::observers::{Observe, ObserverMode};
 use argmin::core::{Error, Executor, KV};
-use argmin_checkpointing_file::{CheckpointingFrequency, FileCheckpoint};
 use serde::{Deserialize, Serialize};
 
+use super::checkpoint::{self, CheckpointFile, SearchCheckpoint};
 use super::evaluation::{Category, Design, Evaluation, Evaluator};
 use super::trust_region::{MultiObjectiveTrustRegion, SearchState};
 use super::OptimiseError;
+use crate::interrupt::Interrupt;
 use crate::pareto::{knee_index, resolved_front, Resolution};
 
 /// Settings that shape the search (part of the checkpoint key).
@@ -107,7 +107,8 @@ pub enum StopReason {
     Converged,
     /// Every subproblem converged and no gap of the front is left to fill.
     Exhausted,
-    /// The stop flag was set (Ctrl-C); the running batch was completed first.
+    /// The stop flag was set (Ctrl-C): the evaluations under way were completed, the
+    /// rest of their batch was not started.
     Interrupted,
 }
 
@@ -121,7 +122,7 @@ impl StopReason {
                 "convergence: the hypervolume changed less than the tolerance over the window"
             }
             Self::Exhausted => "exhaustion: every subproblem converged and no front gap is left",
-            Self::Interrupted => "an interruption (Ctrl-C), after the running batch",
+            Self::Interrupted => "an interruption (Ctrl-C), after the running evaluations",
         }
     }
 }
@@ -145,8 +146,8 @@ pub struct EvaluationContext<'a, E> {
     pub evaluator: &'a E,
     /// Stopping rules.
     pub limits: StopLimits,
-    /// Set by the CLI's Ctrl-C handler; checked after every batch.
-    pub stop: Option<Arc<AtomicBool>>,
+    /// Set by the CLI's Ctrl-C handler; checked before every evaluation.
+    pub stop: Option<Interrupt>,
     /// Start of this invocation.
     pub started: Instant,
 }
@@ -154,7 +155,7 @@ pub struct EvaluationContext<'a, E> {
 impl<E> EvaluationContext<'_, E> {
     /// The first stopping rule that holds after `evaluations` evaluations.
     pub fn limit_reached(&self, evaluations: usize) -> Option<StopReason> {
-        if self.stop.as_ref().is_some_and(|s| s.load(Ordering::SeqCst)) {
+        if self.interrupted() {
             return Some(StopReason::Interrupted);
         }
         if evaluations >= self.limits.max_evaluations {
@@ -166,6 +167,11 @@ impl<E> EvaluationContext<'_, E> {
             }
         }
         None
+    }
+
+    /// Whether the stop flag is set.
+    pub fn interrupted(&self) -> bool {
+        self.stop.as_ref().is_some_and(Interrupt::is_requested)
     }
 }
 
@@ -212,8 +218,8 @@ impl ProgressObserver {
 }
 
 impl<I> Observe<I> for ProgressObserver {
-    fn observe_init(&mut self, _name: &str, _state: &I, kv: &KV) -> Result<(), Error> {
-        self.report(kv);
+    fn observe_init(&mut self, _name: &str, _state: &I, _kv: &KV) -> Result<(), Error> {
+        // Nothing evaluated yet: the start is the first iteration.
         Ok(())
     }
 
@@ -238,8 +244,8 @@ pub struct CheckpointOptions {
 pub struct RunOptions {
     /// Settings.
     pub settings: Settings,
-    /// Stop flag (Ctrl-C): the run stops cleanly after the running batch.
-    pub stop: Option<Arc<AtomicBool>>,
+    /// Stop flag (Ctrl-C): the run stops cleanly once the evaluations under way are done.
+    pub stop: Option<Interrupt>,
     /// Checkpoint after every batch and resume from it if present.
     pub checkpoint: Option<CheckpointOptions>,
     /// Progress callback.
@@ -377,22 +383,30 @@ pub fn optimise<E: Evaluator>(
         stop,
         started: Instant::now(),
     };
-    let solver = MultiObjectiveTrustRegion::<E::Details>::new(settings.search.clone());
+    let mut solver = MultiObjectiveTrustRegion::<E::Details>::new(settings.search.clone());
+    let mut resumed: Option<SearchState> = None;
+    let mut key = None;
+    let mut file = None;
+    if let Some(ck) = &checkpoint {
+        let k = checkpoint_key(evaluator, &ck.problem_hash, &settings.search)?;
+        let f = CheckpointFile::new(&ck.directory, &format!("optimiser-{}", &k[..16]));
+        f.remove_partial();
+        if let Some((s, state)) = checkpoint::load(&f)? {
+            solver = s;
+            resumed = Some(state);
+        }
+        file = Some(f);
+        key = Some(k);
+    }
     let mut executor = Executor::new(ctx, solver).ctrlc(false);
+    if let Some(state) = resumed {
+        executor = executor.configure(|_| state);
+    }
     if let Some(callback) = progress {
         executor = executor.add_observer(ProgressObserver::new(callback), ObserverMode::Always);
     }
-    let mut key = None;
-    if let Some(ck) = &checkpoint {
-        let k = checkpoint_key(evaluator, &ck.problem_hash, &settings.search)?;
-        let directory = ck.directory.to_string_lossy().into_owned();
-        let name = format!("optimiser-{}", &k[..16]);
-        executor = executor.checkpointing(FileCheckpoint::new(
-            directory.as_str(),
-            name.as_str(),
-            CheckpointingFrequency::Always,
-        ));
-        key = Some(k);
+    if let Some(file) = file {
+        executor = executor.checkpointing(SearchCheckpoint { file });
     }
     let result = executor
         .run()

@@ -19,6 +19,7 @@
 //! ```
 
 pub mod cache;
+pub mod checkpoint;
 pub mod driver;
 pub mod evaluation;
 pub mod model;
@@ -48,7 +49,10 @@ pub enum OptimiseError {
     /// A QP could not be set up.
     #[error("QP set-up: {0}")]
     Qp(String),
-    /// The argmin run failed (e.g. a checkpoint could not be read or written).
+    /// The argmin run failed (e.g. a checkpoint could not be written).
     #[error("optimiser run: {0}")]
     Run(String),
+    /// The checkpoint to resume from cannot be used (it names the file).
+    #[error(transparent)]
+    Checkpoint(#[from] checkpoint::CheckpointError),
 }

@@ -1,6 +1,10 @@
-//! CSV tables for other tools: the evaluated designs (`pareto.csv`). RFC 4180 quoting.
+//! CSV tables for other tools: the evaluated designs (`pareto.csv`) and the optimiser's
+//! every evaluation (`evaluations.csv`). RFC 4180 quoting. A figure an evaluation does not
+//! have (it failed) is an empty cell, never `NaN` or `inf`; the state column says why.
 
 use super::data::ParetoPoint;
+use crate::model::DesignOutcome;
+use crate::optimise::{EvalState, RunResult};
 
 /// Quote a field if it holds a comma, a quote or a line break (RFC 4180).
 pub fn field(text: &str) -> String {
@@ -67,4 +71,52 @@ pub fn pareto_csv(points: &[ParetoPoint]) -> String {
         out.push_str(&line(row));
     }
     out
+}
+
+/// A number with full precision, or an empty cell where there is none (not finite).
+pub fn number(v: f64) -> String {
+    if v.is_finite() {
+        v.to_string()
+    } else {
+        String::new()
+    }
+}
+
+/// Every evaluation of the search, one row each in the order made: index, actuator, the
+/// design variables (V, Hz, relative bandwidth), the state (`completed`, or why the
+/// evaluation failed: diverged, non-physical, ...), the two headline levels (dB re 20 µPa,
+/// empty for a failed evaluation), feasibility, the optimiser's label and, for a robust
+/// design, the conditions in which it quenches the squeal (`k/n`).
+pub fn evaluations_csv(result: &RunResult<DesignOutcome>) -> String {
+    let mut s = String::from(
+        "index,actuator,amplitude_v,frequency_hz,relative_bandwidth,state,peak_spl_db,total_spl_db,feasible,label,quenched_conditions\n",
+    );
+    for (i, ((_, e), label)) in result.evaluations.iter().zip(&result.labels).enumerate() {
+        let d = &e.details;
+        let quenched = d.robust.as_ref().map_or(String::new(), |r| {
+            format!("{}/{}", r.quenched_count(), r.conditions.len())
+        });
+        // The judgement's reason where it failed (a robust design names the condition).
+        let state = match &e.state {
+            EvalState::Failed(why) => why.clone(),
+            EvalState::Ok => d.state.describe(),
+        };
+        let level = |k: usize| e.objectives.get(k).map_or(String::new(), |v| number(*v));
+        let cells = [
+            i.to_string(),
+            field(&d.actuator),
+            number(d.design.amplitude),
+            number(d.design.frequency),
+            d.design.relative_bandwidth.map_or(String::new(), number),
+            field(&state),
+            level(0),
+            level(1),
+            e.is_feasible().to_string(),
+            format!("{label:?}"),
+            quenched,
+        ];
+        s += &cells.join(",");
+        s.push('\n');
+    }
+    s
 }

@@ -347,12 +347,32 @@ pub struct Sweep {
     pub unit: String,
     /// Parameter values, increasing.
     pub values: Vec<f64>,
-    /// Peak SPL at each value (dB re 20 µPa).
+    /// Peak SPL at each value (dB re 20 µPa); NaN where the evaluation failed (`null` in
+    /// JSON).
+    #[serde(with = "levels_or_null")]
     pub peak_spl_db: Vec<f64>,
-    /// Total SPL at each value (dB re 20 µPa).
+    /// Total SPL at each value (dB re 20 µPa); NaN where the evaluation failed (`null` in
+    /// JSON).
+    #[serde(with = "levels_or_null")]
     pub total_spl_db: Vec<f64>,
     /// Plot the parameter on a log axis (useful for f0).
     pub log_axis: bool,
+}
+
+/// Levels where a failed evaluation has none: stored as `null` (JSON has no NaN), read
+/// back as NaN.
+mod levels_or_null {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(levels: &[f64], s: S) -> Result<S::Ok, S::Error> {
+        let cells: Vec<Option<f64>> = levels.iter().map(|v| v.is_finite().then_some(*v)).collect();
+        cells.serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+        let cells = Vec::<Option<f64>>::deserialize(d)?;
+        Ok(cells.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+    }
 }
 
 /// Hypervolume of the optimiser's front after each batch of evaluations.

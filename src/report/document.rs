@@ -74,9 +74,14 @@ pub fn fmt_num(v: f64) -> String {
     }
 }
 
-/// Format a level in dB with one decimal.
+/// Format a level in dB with one decimal; `-` where there is none (a failed evaluation's
+/// NaN).
 pub fn fmt_db(v: f64) -> String {
-    format!("{v:.1} dB")
+    if v.is_finite() {
+        format!("{v:.1} dB")
+    } else {
+        "-".to_string()
+    }
 }
 
 pub(super) fn with_unit(value: f64, unit: &str) -> String {
@@ -535,6 +540,7 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
                     vec!["start (UTC)".into(), r.start_time_utc.clone()],
                     vec!["wall time".into(), format!("{:.1} s", r.wall_time_s)],
                     vec!["threads".into(), r.threads.to_string()],
+                    vec!["phases".into(), r.phases_summary()],
                     vec!["dither-opt version".into(), r.tool_version.clone()],
                     vec!["problem file SHA-256".into(), r.problem_sha256.clone()],
                     vec!["command line".into(), r.command_line.join(" ")],

@@ -12,12 +12,15 @@
 //! | `<label>.wav` | radiated pressure at 48 kHz, one common gain ([`wav`]) |
 //! | `pareto.csv` | every evaluated design ([`csv::pareto_csv`]) |
 //! | `sensitivity.csv` | the one-at-a-time study, one line per evaluation ([`sensitivity::csv`]) |
-//! | `report-data.json` | the [`ReportData`] (without the audio samples), for [`read_report_data`] |
+//! | `report-data.json` | the [`ReportData`] (without the audio samples) with its schema and tool version, for [`read_report_data`] |
 //! | `run.json` | the [`output::RunRecord`], when provenance is given |
+//! | `.manifest.json` | the files of the result set ([`output`]) |
 //!
 //! `dither-opt report DIR` rebuilds the report with `write_report(dir, &read_report_data(dir)?)`
-//! without re-simulating (the WAV files of the run are kept). [`compare::compare`] puts two
-//! runs side by side. [`progress::Progress`] is the CLI's progress bar.
+//! without re-simulating (the WAV files of the run are kept). [`read_report_data`] refuses a
+//! file without the [`REPORT_DATA_SCHEMA`] version before anything is written.
+//! [`compare::compare`] puts two runs side by side. [`progress::Progress`] is the CLI's
+//! progress bar. [`lock::OutputLock`] keeps a second writer out of an output dir.
 
 use std::path::{Path, PathBuf};
 
@@ -29,10 +32,12 @@ pub mod document;
 pub mod font;
 pub mod from_run;
 pub mod html;
+pub mod lock;
 pub mod markdown;
 pub mod output;
 pub mod plots;
 pub mod progress;
+mod record;
 pub mod sensitivity;
 pub mod validation;
 pub mod wav;
@@ -40,6 +45,7 @@ pub mod wav;
 pub use compare::{compare, write_comparison, Comparison};
 pub use data::ReportData;
 pub use design_blocks::quench_share;
+pub use lock::OutputLock;
 pub use output::{default_output_dir, OutputDir, RunRecord};
 pub use plots::Figure;
 pub use progress::Progress;
@@ -50,6 +56,9 @@ use data::Role;
 pub const REPORT_DATA_FILE: &str = "report-data.json";
 /// Name of the run record in an output dir.
 pub const RUN_RECORD_FILE: &str = "run.json";
+/// Version of the layout of `report-data.json`: raised whenever a reader of the old layout
+/// would misread the new one.
+pub const REPORT_DATA_SCHEMA: u32 = 1;
 
 /// Errors of the report layer; each names the file or figure concerned.
 #[derive(Debug, thiserror::Error)]
@@ -95,6 +104,48 @@ pub enum ReportError {
         /// The underlying error.
         source: hound::Error,
     },
+    /// The output location is not a directory results can be written in.
+    #[error("{path}: cannot hold results: {reason}")]
+    OutputLocation {
+        /// The output dir asked for.
+        path: PathBuf,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// Another process holds the output dir's lock.
+    #[error(
+        "{}: in use by another dither-opt process{}: wait for it to end or choose another \
+         output dir{}",
+        dir.display(),
+        owner.map_or(String::new(), |p| format!(" (pid {p})")),
+        if *unknown_liveness {
+            format!(
+                "; if no run is using it, remove {}",
+                dir.join(lock::LOCK_FILE).display()
+            )
+        } else {
+            String::new()
+        }
+    )]
+    Locked {
+        /// The output dir.
+        dir: PathBuf,
+        /// The pid in the lock file, if it holds one.
+        owner: Option<u32>,
+        /// Whether this platform cannot tell if the owner still runs.
+        unknown_liveness: bool,
+    },
+    /// A `report-data.json` that is not one this version can read.
+    #[error("{path}: {reason}")]
+    BadReportData {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// The process abandoned its output ([`output::abandon_all`]): nothing more is written.
+    #[error("output abandoned: the process is aborting")]
+    Abandoned,
 }
 
 impl ReportError {
@@ -104,6 +155,25 @@ impl ReportError {
             source,
         }
     }
+
+    /// Whether the error is the user's input (a location, a lock, a file given to read),
+    /// not a failure of the tool: the command line's exit code 2.
+    pub fn is_bad_input(&self) -> bool {
+        matches!(
+            self,
+            Self::OutputLocation { .. } | Self::Locked { .. } | Self::BadReportData { .. }
+        )
+    }
+}
+
+/// `report-data.json` as stored: the data with the schema and the version of the tool
+/// that wrote it.
+#[derive(serde::Serialize)]
+struct StoredReportData<'a> {
+    schema_version: u32,
+    tool_version: &'static str,
+    #[serde(flatten)]
+    data: &'a ReportData,
 }
 
 /// Render every plot the data allows (sections without data give no figure).
@@ -184,7 +254,12 @@ pub fn write_report_into(out: &mut OutputDir, data: &ReportData) -> Result<(), R
     out.write("report.html", html::render(&doc, &figures).as_bytes())?;
     out.write("report.md", markdown::render(&doc).as_bytes())?;
     // Compact: the stored time series make this the largest file of a run.
-    let json = serde_json::to_vec(&stored).map_err(|source| ReportError::Json {
+    let json = serde_json::to_vec(&StoredReportData {
+        schema_version: REPORT_DATA_SCHEMA,
+        tool_version: env!("CARGO_PKG_VERSION"),
+        data: &stored,
+    })
+    .map_err(|source| ReportError::Json {
         path: dir.join(REPORT_DATA_FILE),
         source,
     })?;
@@ -201,9 +276,55 @@ pub fn write_report_into(out: &mut OutputDir, data: &ReportData) -> Result<(), R
     Ok(())
 }
 
-/// Read the `report-data.json` of an earlier run in `dir`.
+/// Read the `report-data.json` of an earlier run in `dir`, after checking that it is one:
+/// a JSON object with `schema_version` [`REPORT_DATA_SCHEMA`] and a `tool_version`, whose
+/// fields have the types of [`ReportData`]. Anything else is
+/// [`ReportError::BadReportData`], naming the file.
 pub fn read_report_data(dir: &Path) -> Result<ReportData, ReportError> {
     let path = dir.join(REPORT_DATA_FILE);
-    let text = std::fs::read_to_string(&path).map_err(|e| ReportError::io(&path, e))?;
-    serde_json::from_str(&text).map_err(|source| ReportError::Json { path, source })
+    let bad = |reason: String| ReportError::BadReportData {
+        path: path.clone(),
+        reason,
+    };
+    let text = std::fs::read_to_string(&path).map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound => {
+            bad("no such file: not the output dir of a dither-opt run".into())
+        }
+        _ => ReportError::io(&path, e),
+    })?;
+    let value: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| bad(format!("not JSON: {e}")))?;
+    let Some(object) = value.as_object() else {
+        return Err(bad(
+            "expected a JSON object (the report data of a run)".into()
+        ));
+    };
+    let writer = object
+        .get("tool_version")
+        .and_then(|v| v.as_str())
+        .map(str::to_string);
+    match (
+        object.get("schema_version").and_then(|v| v.as_u64()),
+        &writer,
+    ) {
+        (None, _) => {
+            return Err(bad(format!(
+                "no schema_version: not the report data of a dither-opt run (this version \
+                 reads schema {REPORT_DATA_SCHEMA})"
+            )))
+        }
+        (Some(found), writer) if found != u64::from(REPORT_DATA_SCHEMA) => {
+            return Err(bad(format!(
+                "schema version {found} (written by dither-opt {}); dither-opt {} reads \
+                 schema {REPORT_DATA_SCHEMA}: rebuild it with the version that wrote it, or \
+                 run the problem again",
+                writer.as_deref().unwrap_or("of unknown version"),
+                env!("CARGO_PKG_VERSION")
+            )))
+        }
+        (Some(_), None) => return Err(bad("no tool_version (the version that wrote it)".into())),
+        (Some(_), Some(_)) => {}
+    }
+    serde_json::from_value(value)
+        .map_err(|e| bad(format!("does not match schema {REPORT_DATA_SCHEMA}: {e}")))
 }

@@ -1,4 +1,4 @@
-//! The output directory writer and the run record.
+//! The output directory writer.
 //!
 //! Every command that writes results writes into one output dir (default
 //! `results/<problem-name>/`, see [`default_output_dir`]) through an [`OutputDir`]:
@@ -8,25 +8,82 @@
 //!   system is atomic, so every file in `DIR` is either the old one or the whole new one) and
 //!   removes the staging dir;
 //! * if the run fails before `commit` (an error, a panic), dropping the `OutputDir` removes
-//!   the staging dir: `DIR` is left exactly as it was, with no half-written file.
+//!   the staging dir: `DIR` is left exactly as it was, with no half-written file;
+//! * a staging dir left by a process that was killed (its pid no longer runs) is removed by
+//!   the next [`OutputDir::create`] in `DIR` (on Linux, where `/proc` tells; elsewhere it
+//!   is left and reported, [`OutputDir::stale_staging_left`]).
 //!
-//! Files of an earlier run that this run does not rewrite are kept (so `dither-opt report DIR`
-//! can rebuild the report and keep the WAV files of the run).
+//! The files of one result set are listed in `DIR/.manifest.json`. An output dir made with
+//! [`OutputDir::create_replacing`] (`dither-opt run`) replaces the previous set whole: the
+//! files of the previous manifest that the new set does not hold are removed at the commit.
+//! One made with [`OutputDir::create`] adds to the set (`dither-opt report DIR` rebuilds the
+//! report and keeps the WAV files and raw tables of the run). Files no manifest lists are
+//! never touched. During the commit the manifest lists the old and the new files together,
+//! so that a commit killed half-way leaves nothing the next run does not know of.
+//!
+//! [`abandon_all`] is for an abort that exits the process at once: it waits for a commit in
+//! progress, then removes every staging dir and lock of the process.
 
+use std::collections::BTreeSet;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::time::{Duration, SystemTime, UNIX_EPOCH};
+use std::sync::{Mutex, MutexGuard};
 
 use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
 
+use super::lock::process_alive;
 use super::ReportError;
+
+pub use super::record::{
+    civil_from_days, iso8601_from_unix_seconds, iso8601_utc, sha256_hex, PhaseRecord, PhaseState,
+    RunRecord,
+};
 
 /// Prefix of staging subdirs (hidden, never a result file name).
 pub const STAGING_PREFIX: &str = ".staging-";
 
+/// Name of the list of the result set's files in an output dir.
+pub const MANIFEST_FILE: &str = ".manifest.json";
+
 static STAGING_COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// What this process holds in output dirs, for [`abandon_all`].
+#[derive(Debug, Default)]
+pub(super) struct Registry {
+    /// Staging dirs not yet committed or dropped.
+    staging: Vec<PathBuf>,
+    /// Lock files held ([`super::lock::OutputLock`]).
+    pub(super) locks: Vec<PathBuf>,
+    /// Set by [`abandon_all`]: no write or commit starts any more.
+    abandoned: bool,
+}
+
+static REGISTRY: Mutex<Registry> = Mutex::new(Registry {
+    staging: Vec::new(),
+    locks: Vec::new(),
+    abandoned: false,
+});
+
+/// The registry, locked (a panic while it was held leaves it usable: it is plain lists).
+pub(super) fn registry() -> MutexGuard<'static, Registry> {
+    REGISTRY.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// For an abort that exits the process right after: waits for a commit or a file write in
+/// progress to end, then removes every staging dir and lock file this process holds and
+/// makes every later write or commit fail. Output dirs are left as they were before the
+/// abandoned writers (or with a whole committed set).
+pub fn abandon_all() {
+    let mut r = registry();
+    r.abandoned = true;
+    for dir in r.staging.drain(..) {
+        let _ = fs::remove_dir_all(&dir);
+    }
+    for lock in r.locks.drain(..) {
+        let _ = fs::remove_file(&lock);
+    }
+}
 
 /// The default output dir of a problem: `results/<problem-name>/` (relative to the working
 /// directory), with the name reduced to a safe file name.
@@ -55,6 +112,41 @@ pub fn safe_file_stem(label: &str) -> String {
     }
 }
 
+/// Whether `name` is a plain, visible file name (no separators, no leading dot): the only
+/// names staged, listed in a manifest or removed through one.
+fn is_plain_name(name: &str) -> bool {
+    !name.is_empty()
+        && !name.starts_with('.')
+        && !name.contains(['/', '\\'])
+        && Path::new(name).file_name().is_some_and(|f| f == name)
+}
+
+/// The manifest's content.
+#[derive(Debug, Default, Serialize, Deserialize)]
+struct Manifest {
+    /// The result set's file names.
+    files: BTreeSet<String>,
+}
+
+/// The files of the result set in `root` (none without a readable manifest; names that are
+/// not plain file names are ignored, so that a manifest never reaches outside `root`).
+fn read_manifest(root: &Path) -> BTreeSet<String> {
+    fs::read_to_string(root.join(MANIFEST_FILE))
+        .ok()
+        .and_then(|text| serde_json::from_str::<Manifest>(&text).ok())
+        .map(|m| m.files.into_iter().filter(|n| is_plain_name(n)).collect())
+        .unwrap_or_default()
+}
+
+/// How a commit treats the previous result set of the dir.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    /// The new files join the set (rewritten ones replace their namesakes).
+    Add,
+    /// The new set replaces the previous one whole.
+    Replace,
+}
+
 /// An output dir being written; see the module documentation for the atomicity rule.
 #[derive(Debug)]
 pub struct OutputDir {
@@ -62,20 +154,43 @@ pub struct OutputDir {
     staging: PathBuf,
     staged: Vec<String>,
     committed: bool,
+    mode: Mode,
+    stale_left: Vec<PathBuf>,
 }
 
 impl OutputDir {
-    /// Create (if needed) the output dir `root` and a fresh staging subdir in it.
+    /// Create (if needed) the output dir `root` and a fresh staging subdir in it; the files
+    /// committed join the dir's result set.
     pub fn create(root: &Path) -> Result<Self, ReportError> {
+        Self::with_mode(root, Mode::Add)
+    }
+
+    /// As [`OutputDir::create`], but the files committed replace the dir's previous result
+    /// set whole (the files of its manifest that are not written again are removed).
+    pub fn create_replacing(root: &Path) -> Result<Self, ReportError> {
+        Self::with_mode(root, Mode::Replace)
+    }
+
+    fn with_mode(root: &Path, mode: Mode) -> Result<Self, ReportError> {
         fs::create_dir_all(root).map_err(|e| ReportError::io(root, e))?;
+        let stale_left = remove_stale_staging(root);
         let n = STAGING_COUNTER.fetch_add(1, Ordering::Relaxed);
         let staging = root.join(format!("{STAGING_PREFIX}{}-{n}", std::process::id()));
-        fs::create_dir(&staging).map_err(|e| ReportError::io(&staging, e))?;
+        {
+            let mut r = registry();
+            if r.abandoned {
+                return Err(ReportError::Abandoned);
+            }
+            fs::create_dir(&staging).map_err(|e| ReportError::io(&staging, e))?;
+            r.staging.push(staging.clone());
+        }
         Ok(Self {
             root: root.to_path_buf(),
             staging,
             staged: Vec::new(),
             committed: false,
+            mode,
+            stale_left,
         })
     }
 
@@ -84,23 +199,29 @@ impl OutputDir {
         &self.root
     }
 
+    /// Staging dirs of other processes found in the dir that were left in place because
+    /// this platform cannot tell whether their process still runs.
+    pub fn stale_staging_left(&self) -> &[PathBuf] {
+        &self.stale_left
+    }
+
     /// Stage a file `name` (a plain file name, no separators) with these bytes; returns the
     /// path it will have after [`OutputDir::commit`]. Writing a name twice keeps the last.
     pub fn write(&mut self, name: &str, bytes: &[u8]) -> Result<PathBuf, ReportError> {
-        if name.is_empty()
-            || name.starts_with('.')
-            || name.contains(['/', '\\'])
-            || Path::new(name)
-                .file_name()
-                .map(|f| f != name)
-                .unwrap_or(true)
-        {
+        if !is_plain_name(name) {
             return Err(ReportError::BadFileName {
                 name: name.to_string(),
             });
         }
         let staged = self.staging.join(name);
-        fs::write(&staged, bytes).map_err(|e| ReportError::io(&staged, e))?;
+        {
+            // Held during the write, so that an abort never removes a dir being written.
+            let r = registry();
+            if r.abandoned {
+                return Err(ReportError::Abandoned);
+            }
+            fs::write(&staged, bytes).map_err(|e| ReportError::io(&staged, e))?;
+        }
         if !self.staged.iter().any(|s| s == name) {
             self.staged.push(name.to_string());
         }
@@ -120,9 +241,20 @@ impl OutputDir {
         self.write(name, text.as_bytes())
     }
 
-    /// Move every staged file into the output dir (one atomic rename each) and remove the
-    /// staging dir. Returns the final paths in the order they were first written.
+    /// Move every staged file into the output dir (one atomic rename each), remove the
+    /// files of the previous result set a replacing dir does not write again, and remove
+    /// the staging dir. Returns the final paths in the order they were first written.
     pub fn commit(mut self) -> Result<Vec<PathBuf>, ReportError> {
+        let mut r = registry();
+        if r.abandoned {
+            return Err(ReportError::Abandoned);
+        }
+        let previous = read_manifest(&self.root);
+        let new: BTreeSet<String> = self.staged.iter().cloned().collect();
+        let both: BTreeSet<String> = previous.union(&new).cloned().collect();
+        // First the list of both sets: a commit killed from here on leaves no file that
+        // the next run's commit would not know of.
+        self.write_manifest(&both)?;
         let mut paths = Vec::with_capacity(self.staged.len());
         for name in &self.staged {
             let from = self.staging.join(name);
@@ -130,9 +262,40 @@ impl OutputDir {
             fs::rename(&from, &to).map_err(|e| ReportError::io(&to, e))?;
             paths.push(to);
         }
+        let kept = match self.mode {
+            Mode::Add => both,
+            Mode::Replace => {
+                for stale in previous.difference(&new) {
+                    let path = self.root.join(stale);
+                    match fs::remove_file(&path) {
+                        Ok(()) => {}
+                        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                        Err(e) => return Err(ReportError::io(&path, e)),
+                    }
+                }
+                new
+            }
+        };
+        self.write_manifest(&kept)?;
         fs::remove_dir(&self.staging).map_err(|e| ReportError::io(&self.staging, e))?;
+        r.staging.retain(|s| *s != self.staging);
         self.committed = true;
         Ok(paths)
+    }
+
+    /// Writes the manifest through the staging dir (one rename).
+    fn write_manifest(&self, files: &BTreeSet<String>) -> Result<(), ReportError> {
+        let target = self.root.join(MANIFEST_FILE);
+        let text = serde_json::to_string_pretty(&Manifest {
+            files: files.clone(),
+        })
+        .map_err(|source| ReportError::Json {
+            path: target.clone(),
+            source,
+        })?;
+        let staged = self.staging.join(MANIFEST_FILE);
+        fs::write(&staged, text).map_err(|e| ReportError::io(&staged, e))?;
+        fs::rename(&staged, &target).map_err(|e| ReportError::io(&target, e))
     }
 }
 
@@ -140,96 +303,36 @@ impl Drop for OutputDir {
     fn drop(&mut self) {
         if !self.committed {
             // Best effort: a failed run must not leave partial files behind.
+            let mut r = registry();
             let _ = fs::remove_dir_all(&self.staging);
+            r.staging.retain(|s| *s != self.staging);
         }
     }
 }
 
-/// What was run, written as `run.json` in every output dir.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RunRecord {
-    /// Version of dither-opt (`CARGO_PKG_VERSION`).
-    pub tool_version: String,
-    /// SHA-256 of the problem file, lower-case hex (see [`sha256_hex`]).
-    pub problem_sha256: String,
-    /// Random seed of the run.
-    pub seed: u64,
-    /// Start time, UTC, ISO-8601 (`2026-12-14T00:07:10Z`).
-    pub start_time_utc: String,
-    /// Wall-clock duration (s).
-    pub wall_time_s: f64,
-    /// Worker threads (`rayon::current_num_threads()`).
-    pub threads: usize,
-    /// The command line, one argument per element.
-    pub command_line: Vec<String>,
-}
-
-impl RunRecord {
-    /// Record the start of a run now: version, threads and command line are taken from the
-    /// process; call [`RunRecord::finish`] at the end to set the wall time.
-    pub fn start(problem_sha256: &str, seed: u64) -> (Self, std::time::Instant) {
-        let record = Self {
-            tool_version: env!("CARGO_PKG_VERSION").to_string(),
-            problem_sha256: problem_sha256.to_string(),
-            seed,
-            start_time_utc: iso8601_utc(SystemTime::now()),
-            wall_time_s: 0.0,
-            threads: rayon::current_num_threads(),
-            command_line: std::env::args().collect(),
+/// Removes the staging dirs in `root` whose process no longer runs; returns those left
+/// because the platform cannot tell.
+fn remove_stale_staging(root: &Path) -> Vec<PathBuf> {
+    let mut left = Vec::new();
+    let Ok(entries) = fs::read_dir(root) else {
+        return left;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(pid) = name
+            .strip_prefix(STAGING_PREFIX)
+            .and_then(|rest| rest.split('-').next())
+            .and_then(|pid| pid.parse::<u32>().ok())
+        else {
+            continue;
         };
-        (record, std::time::Instant::now())
+        match process_alive(pid) {
+            Some(true) => {}
+            Some(false) => {
+                let _ = fs::remove_dir_all(entry.path());
+            }
+            None => left.push(entry.path()),
+        }
     }
-
-    /// Set the wall time from the instant returned by [`RunRecord::start`].
-    pub fn finish(&mut self, started: std::time::Instant) {
-        self.wall_time_s = started.elapsed().as_secs_f64();
-    }
-}
-
-/// SHA-256 of some bytes as lower-case hex.
-pub fn sha256_hex(bytes: &[u8]) -> String {
-    let digest = Sha256::digest(bytes);
-    digest.iter().map(|b| format!("{b:02x}")).collect()
-}
-
-/// Format a time as UTC ISO-8601 with whole seconds, e.g. `2000-02-29T00:00:00Z`.
-/// Times before 1970 are clamped to the epoch.
-pub fn iso8601_utc(time: SystemTime) -> String {
-    let secs = time
-        .duration_since(UNIX_EPOCH)
-        .unwrap_or(Duration::ZERO)
-        .as_secs();
-    iso8601_from_unix_seconds(secs)
-}
-
-/// Format seconds since 1970-01-01T00:00:00Z as UTC ISO-8601.
-pub fn iso8601_from_unix_seconds(secs: u64) -> String {
-    let days = (secs / 86_400) as i64;
-    let rem = secs % 86_400;
-    let (y, m, d) = civil_from_days(days);
-    format!(
-        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
-        rem / 3600,
-        (rem % 3600) / 60,
-        rem % 60
-    )
-}
-
-/// Proleptic Gregorian date (year, month 1-12, day 1-31) of a day count since 1970-01-01.
-///
-/// H. Hinnant's `civil_from_days` (chrono-compatible date algorithms,
-/// <http://howardhinnant.github.io/date_algorithms.html>): shift the epoch to 0000-03-01 so
-/// that leap days fall at the end of a 400-year era, then split era, year of era and day of
-/// year with integer arithmetic.
-pub fn civil_from_days(days: i64) -> (i64, u32, u32) {
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z.rem_euclid(146_097); // [0, 146096]
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365; // [0, 399]
-    let y = yoe + era * 400;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100); // [0, 365]
-    let mp = (5 * doy + 2) / 153; // [0, 11], March = 0
-    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
-    (if m <= 2 { y + 1 } else { y }, m, d)
+    left
 }

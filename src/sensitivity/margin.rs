@@ -13,6 +13,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::{FactorKind, SensitivityError};
+use crate::interrupt::Interrupt;
 use crate::model::{DesignPoint, Model};
 
 /// The quench margin of one design along one input.
@@ -136,6 +137,23 @@ pub fn quench_margins(
     factors: &[(FactorKind, f64, f64)],
     points: usize,
 ) -> Result<Vec<QuenchMargin>, SensitivityError> {
+    quench_margins_interruptible(model, designs, factors, points, &Interrupt::new())
+}
+
+/// [`quench_margins`], stopping between evaluations once `interrupt` is requested: then
+/// [`SensitivityError::Interrupted`], and the scans made are dropped.
+pub fn quench_margins_interruptible(
+    model: &Model,
+    designs: &[(String, DesignPoint)],
+    factors: &[(FactorKind, f64, f64)],
+    points: usize,
+    interrupt: &Interrupt,
+) -> Result<Vec<QuenchMargin>, SensitivityError> {
+    let stopped = || {
+        interrupt
+            .is_requested()
+            .then_some(SensitivityError::Interrupted)
+    };
     let mut margins = Vec::new();
     for &(kind, low, high) in factors {
         let nominal = kind.nominal(model);
@@ -149,17 +167,21 @@ pub fn quench_margins(
             .collect();
         let no_control: Vec<_> = models
             .par_iter()
-            .map(|m| m.evaluate(&DesignPoint::BASELINE))
-            .collect();
+            .map(|m| match stopped() {
+                Some(e) => Err(e),
+                None => Ok(m.evaluate(&DesignPoint::BASELINE)),
+            })
+            .collect::<Result<_, _>>()?;
         let margin = model.metrics.squeal_prominence_db;
         let squeals: Vec<Option<bool>> = runs
             .par_iter()
-            .map(|&(d, v)| {
-                models[v]
+            .map(|&(d, v)| match stopped() {
+                Some(e) => Err(e),
+                None => Ok(models[v]
                     .evaluate(&designs[d].1)
-                    .squeals_against(&no_control[v], margin)
+                    .squeals_against(&no_control[v], margin)),
             })
-            .collect();
+            .collect::<Result<_, _>>()?;
         for (d, (label, _)) in designs.iter().enumerate() {
             let own = squeals[d * values.len()..(d + 1) * values.len()].to_vec();
             margins.push(QuenchMargin {

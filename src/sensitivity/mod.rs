@@ -24,10 +24,10 @@ mod margin;
 mod study;
 
 pub use factors::{Factor, FactorKind, Side};
-pub use margin::{quench_margins, scan_values, QuenchMargin};
+pub use margin::{quench_margins, quench_margins_interruptible, scan_values, QuenchMargin};
 pub use study::{
-    best_at_nominal, evaluation_count, flips, run, FactorRow, Flip, Objective, Outcome,
-    Recommended, SensitivityStudy, Subject,
+    best_at_nominal, evaluation_count, flips, run, run_interruptible, FactorRow, Flip, Objective,
+    Outcome, Recommended, SensitivityStudy, Subject,
 };
 
 use serde::{Deserialize, Serialize};
@@ -57,6 +57,10 @@ pub enum SensitivityError {
         /// Why.
         source: Box<ModelError>,
     },
+    /// The stop flag was set ([`crate::interrupt::Interrupt`]): the study stopped between
+    /// evaluations and its results were dropped.
+    #[error("sensitivity: interrupted")]
+    Interrupted,
 }
 
 /// Settings of the study.

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::factors::{Factor, Side};
 use super::{SensitivityError, Settings};
+use crate::interrupt::Interrupt;
 use crate::model::{DesignOutcome, DesignPoint, Model};
 
 /// A design the study evaluates (the baseline is always subject 0).
@@ -240,6 +241,26 @@ pub fn run(
     recommended: &[Recommended],
     on_evaluation: &(dyn Fn() + Sync),
 ) -> Result<SensitivityStudy, SensitivityError> {
+    run_interruptible(
+        model,
+        settings,
+        subjects,
+        recommended,
+        on_evaluation,
+        &Interrupt::new(),
+    )
+}
+
+/// [`run`], stopping between evaluations once `interrupt` is requested: then
+/// [`SensitivityError::Interrupted`], and the evaluations made are dropped.
+pub fn run_interruptible(
+    model: &Model,
+    settings: &Settings,
+    subjects: &[Subject],
+    recommended: &[Recommended],
+    on_evaluation: &(dyn Fn() + Sync),
+    interrupt: &Interrupt,
+) -> Result<SensitivityStudy, SensitivityError> {
     settings.validate()?;
     let mut subjects = subjects.to_vec();
     if !starts_with_baseline(&subjects) {
@@ -265,12 +286,15 @@ pub fn run(
     let outcomes: Vec<Outcome> = jobs
         .par_iter()
         .map(|&(v, s)| {
+            if interrupt.is_requested() {
+                return Err(SensitivityError::Interrupted);
+            }
             let m = if v == 0 { model } else { &variants[v - 1] };
             let outcome = Outcome::of(m, &m.evaluate(&subjects[s].design));
             on_evaluation();
-            outcome
+            Ok(outcome)
         })
-        .collect();
+        .collect::<Result<_, _>>()?;
     let mut chunks = outcomes.chunks(n).map(<[Outcome]>::to_vec);
     let nominal = chunks.next().unwrap_or_default();
     let rows: Vec<FactorRow> = factors

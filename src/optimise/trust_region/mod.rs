@@ -1,8 +1,8 @@
 //! The outer search as an argmin [`Solver`]: multi-start trust-region SQP on
 //! epsilon-constraint subproblems, with surrogate models of the evaluated points.
 //!
-//! `init` evaluates the global start (a Latin hypercube per category plus the category's
-//! seed points). Each `next_iter` is one batch:
+//! The first `next_iter` evaluates the global start (a Latin hypercube per category plus
+//! the category's seed points). Each later `next_iter` is one batch:
 //!
 //! 1. **Spawn** subproblems per category up to the configured number: first the anchors
 //!    (each objective minimised alone), then epsilon levels at the midpoints of the largest
@@ -13,6 +13,8 @@
 //!    trust region, the bounds and the known linear constraints (an elastic QP, clarabel).
 //!    Too few points near the centre add one random point in the trust region.
 //! 3. **Evaluate** the new designs of the batch in parallel (rayon), through the cache.
+//!    With the stop flag set, no further evaluation starts: those under way finish, the
+//!    batch is abandoned (the search ends, and its checkpoint stays the one before).
 //! 4. **Update** each trust region by the ratio `ρ` of actual to predicted merit decrease
 //!    (Conn, Gould & Toint 2000, Alg 6.1.1: `ρ < 0.1` halves the radius, `ρ > 0.75` with a
 //!    step on the boundary doubles it); a subproblem converges when its radius falls below
@@ -104,6 +106,10 @@ pub struct MultiObjectiveTrustRegion<D> {
     /// Not serialised: a resumed run re-checks its (possibly new) limits.
     #[serde(skip)]
     pub(super) stop: Option<StopReason>,
+    /// A batch was cut short by the stop flag: the state is the log of what was evaluated,
+    /// not one to resume from. Never serialised (such a state is never saved).
+    #[serde(skip)]
+    abandoned: bool,
 }
 
 impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustRegion<D> {
@@ -125,7 +131,13 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
             history: Vec::new(),
             batches: 0,
             stop: None,
+            abandoned: false,
         }
+    }
+
+    /// Whether a batch was cut short by the stop flag (see the module documentation).
+    pub fn abandoned(&self) -> bool {
+        self.abandoned
     }
 
     /// The categories searched.
@@ -144,7 +156,9 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
     }
 
     /// Evaluates the designs not yet in the cache, in parallel, in order; returns the log
-    /// index of every design of `designs`.
+    /// index of every design of `designs`. Once the stop flag is set no evaluation starts;
+    /// the finished ones are logged and the batch is marked abandoned (the indices returned
+    /// are then not to be used).
     fn evaluate_batch<E: Evaluator<Details = D>>(
         &mut self,
         ctx: &EvaluationContext<'_, E>,
@@ -170,12 +184,19 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
             }
         }
         let (n_obj, n_con) = (self.n_objectives, self.n_constraints);
-        let results: Vec<Evaluation<D>> = fresh
+        let results: Vec<Option<Evaluation<D>>> = fresh
             .par_iter()
-            .map(|d| checked(ctx.evaluator.evaluate(d), n_obj, n_con))
+            .map(|d| {
+                // The safe point: between evaluations.
+                (!ctx.interrupted()).then(|| checked(ctx.evaluator.evaluate(d), n_obj, n_con))
+            })
             .collect();
+        if results.iter().any(Option::is_none) {
+            self.abandoned = true;
+        }
         let base = self.log.len();
         for (d, e) in fresh.into_iter().zip(results) {
+            let Some(e) = e else { continue };
             let index = self.log.len();
             self.cache.insert(&d, index);
             self.by_category[d.category].push(index);
@@ -354,6 +375,11 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
             return;
         }
         let indices = self.evaluate_batch(ctx, designs);
+        if self.abandoned {
+            self.record_hypervolume();
+            self.stop = Some(StopReason::Interrupted);
+            return;
+        }
         for (owner, index) in owners.iter().zip(&indices) {
             if let Some(s) = owner {
                 if let Some(p) = self.subproblems[*s].pending.as_mut() {
@@ -598,11 +624,12 @@ where
 
     fn init(
         &mut self,
-        problem: &mut Problem<EvaluationContext<'a, E>>,
+        _problem: &mut Problem<EvaluationContext<'a, E>>,
         state: SearchState,
     ) -> Result<(SearchState, Option<KV>), Error> {
-        problem.problem("batches", |ctx| self.start(ctx).map_err(Error::from))?;
-        Ok((self.finish_iteration(state), Some(self.kv())))
+        // The global start is the first iteration, not part of `init`: argmin saves a
+        // checkpoint after every iteration only, and the start is the largest batch.
+        Ok((state, None))
     }
 
     fn next_iter(
@@ -611,8 +638,13 @@ where
         state: SearchState,
     ) -> Result<(SearchState, Option<KV>), Error> {
         problem.problem("batches", |ctx| {
-            self.batch(ctx);
-            Ok(())
+            // `start` sets the categories (never empty): none yet means not started.
+            if self.categories.is_empty() {
+                self.start(ctx).map_err(Error::from)
+            } else {
+                self.batch(ctx);
+                Ok(())
+            }
         })?;
         Ok((self.finish_iteration(state), Some(self.kv())))
     }
