@@ -22,6 +22,7 @@ mod radiation;
 mod report;
 mod robust_design;
 mod run_outputs;
+mod run_reliability;
 mod sensitivity;
 mod shared;
 mod sim_convergence;

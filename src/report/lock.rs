@@ -47,17 +47,17 @@ impl OutputLock {
     pub fn acquire(dir: &Path) -> Result<Self, ReportError> {
         let created_dir = prepare_location(dir)?;
         let path = dir.join(LOCK_FILE);
-        let lock = Self {
-            dir: dir.to_path_buf(),
-            path,
-            created_dir,
-        };
-        // Twice at most: once more after removing a stale lock.
+        // Twice at most: once more after removing a stale lock. Only a lock taken is an
+        // `OutputLock`: dropping one releases the file, which a refusal must not.
         for _ in 0..2 {
-            match lock.try_create() {
+            match create_lock_file(&path) {
                 Ok(()) => {
-                    registry().locks.push(lock.path.clone());
-                    return Ok(lock);
+                    registry().locks.push(path.clone());
+                    return Ok(Self {
+                        dir: dir.to_path_buf(),
+                        path,
+                        created_dir,
+                    });
                 }
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
                 Err(e) => {
@@ -67,13 +67,13 @@ impl OutputLock {
                     })
                 }
             }
-            let owner = fs::read_to_string(&lock.path)
+            let owner = fs::read_to_string(&path)
                 .ok()
                 .and_then(|t| t.trim().parse::<u32>().ok());
             match owner.map(|pid| (pid, process_alive(pid))) {
                 Some((_, Some(false))) => {
                     // Left by a process that no longer runs: stale, taken over.
-                    let _ = fs::remove_file(&lock.path);
+                    let _ = fs::remove_file(&path);
                 }
                 Some((pid, alive)) => {
                     return Err(ReportError::Locked {
@@ -98,14 +98,6 @@ impl OutputLock {
         })
     }
 
-    fn try_create(&self) -> std::io::Result<()> {
-        let mut f = fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&self.path)?;
-        writeln!(f, "{}", std::process::id())
-    }
-
     /// The locked dir.
     pub fn dir(&self) -> &Path {
         &self.dir
@@ -122,6 +114,15 @@ impl Drop for OutputLock {
             let _ = fs::remove_dir(&self.dir);
         }
     }
+}
+
+/// Creates the lock file, failing if it exists, with this process's pid in it.
+fn create_lock_file(path: &Path) -> std::io::Result<()> {
+    let mut f = fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(path)?;
+    writeln!(f, "{}", std::process::id())
 }
 
 /// Checks the location and creates `dir` if needed; returns whether it was created.

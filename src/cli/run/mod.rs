@@ -455,7 +455,9 @@ fn execute(
     dither_opt::report::write_report_into(&mut out, &data).map_err(report_error)?;
     let files = out.commit().map_err(report_error)?;
     if !search_cut_short {
-        // A finished search needs no checkpoint; one cut short keeps it for --resume.
+        // A finished search needs no checkpoint once its results are written; until then
+        // it is kept, so that a run that fails or is aborted later resumes without
+        // searching again. One cut short is kept for --resume.
         let _ = std::fs::remove_dir_all(cx.checkpoint_dir);
     }
     if !quiet {
