@@ -25,6 +25,7 @@
 //! the batch number; batches are assembled and their results consumed in a fixed order, so
 //! the thread count changes nothing.
 
+mod checks;
 mod spawn;
 mod step;
 
@@ -35,9 +36,11 @@ use rayon::prelude::*;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
+use checks::{checked, validate_categories};
+
 use super::cache::EvaluationCache;
 use super::driver::{EvaluationContext, HypervolumeRecord, SearchSettings, StopReason};
-use super::evaluation::{Category, Design, EvalState, Evaluation, Evaluator};
+use super::evaluation::{Category, Design, Evaluation, Evaluator};
 use super::sampling::latin_hypercube;
 use super::scalarise::{project_admissible, EpsilonConstraint, Scaling};
 use super::OptimiseError;
@@ -558,59 +561,6 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
         .map(|(x, y)| (x - y) * (x - y))
         .sum::<f64>()
         .sqrt()
-}
-
-fn validate_categories(categories: &[Category]) -> Result<(), OptimiseError> {
-    if categories.is_empty() {
-        return Err(OptimiseError::Setup(
-            "the evaluator offers no categories".into(),
-        ));
-    }
-    for cat in categories {
-        if cat.variables.is_empty() {
-            return Err(OptimiseError::Setup(format!(
-                "category {:?} has no variables",
-                cat.name
-            )));
-        }
-        for v in &cat.variables {
-            if !(v.lower.is_finite() && v.upper.is_finite() && v.lower < v.upper) {
-                return Err(OptimiseError::Setup(format!(
-                    "variable {:?} of {:?} needs finite bounds with lower < upper, found [{}, {}]",
-                    v.name, cat.name, v.lower, v.upper
-                )));
-            }
-        }
-        for lc in &cat.linear_constraints {
-            if lc.coefficients.len() != cat.variables.len() {
-                return Err(OptimiseError::Setup(format!(
-                    "linear constraint {:?} of {:?} has {} coefficients for {} variables",
-                    lc.name,
-                    cat.name,
-                    lc.coefficients.len(),
-                    cat.variables.len()
-                )));
-            }
-        }
-    }
-    Ok(())
-}
-
-/// An `Ok` evaluation with the wrong number of values, or non-finite ones, becomes a
-/// failure: the optimiser never models garbage.
-fn checked<D>(mut e: Evaluation<D>, n_obj: usize, n_con: usize) -> Evaluation<D> {
-    if matches!(e.state, EvalState::Ok) {
-        if e.objectives.len() != n_obj || e.constraints.len() != n_con {
-            e.state = EvalState::Failed(format!(
-                "returned {} objectives and {} constraints, expected {n_obj} and {n_con}",
-                e.objectives.len(),
-                e.constraints.len()
-            ));
-        } else if !e.is_ok() {
-            e.state = EvalState::Failed("returned a non-finite value".to_string());
-        }
-    }
-    e
 }
 
 impl<'a, E, D> Solver<EvaluationContext<'a, E>, SearchState> for MultiObjectiveTrustRegion<D>
