@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use dither_opt::interrupt::Interrupt;
 use dither_opt::model::{DesignPoint, Model};
 use dither_opt::report::data::{Role, SensitivityRecord};
 use dither_opt::report::output::OutputDir;
@@ -25,8 +26,9 @@ pub struct Args {
     pub designs: Option<PathBuf>,
     /// Factors to vary, comma-separated keys (default: all): mu_static,
     /// shear_strength_factor, lateral_creepage, speed_kmh, normal_force,
-    /// wheel_damping_factor, receiver_distance, receiver_height.
-    #[arg(long)]
+    /// wheel_damping_factor, receiver_distance, receiver_height, wheel_frequency_shift,
+    /// memory_time_factor, tracking_error.
+    #[arg(long, value_parser = factor_keys)]
     pub factors: Option<String>,
     /// Worker threads (default: all cores). The result does not depend on it.
     #[arg(long)]
@@ -67,14 +69,14 @@ pub fn paper_designs(model: &Model) -> Vec<Subject> {
 /// The recommended designs of an earlier run (from its report-data.json), with the designs
 /// recommended for lowest peak and lowest total SPL.
 fn run_designs(model: &Model, dir: &Path) -> Result<(Vec<Subject>, Vec<Recommended>), CliError> {
-    let data = read_report_data(dir).map_err(failure)?;
+    let data = read_report_data(dir).map_err(super::report_error)?;
     let mut subjects = vec![Subject::baseline()];
     for d in &data.designs {
         let var = |name: &str| d.variables.iter().find(|q| q.name == name).map(|q| q.value);
         let (Some((index, _)), Some(v0), Some(f0)) =
             (model.actuator(&d.actuator), var("V0"), var("f0"))
         else {
-            return Err(CliError::Usage(format!(
+            return Err(CliError::BadInput(format!(
                 "--designs {}: design {} ({}) is not a catalogue entry with V0 and f0 of this problem",
                 dir.display(),
                 d.name,
@@ -115,19 +117,31 @@ fn roles(
         .collect()
 }
 
-/// Runs the study with a progress bar (terminal only), returning it with its wall time.
+/// Runs the study with a progress bar (terminal only), returning it with its wall time;
+/// [`CliError::Interrupted`] once `interrupt` is requested.
 pub fn study_with_progress(
     model: &Model,
     settings: &Settings,
     subjects: &[Subject],
     recommended: &[Recommended],
     quiet: bool,
+    interrupt: &Interrupt,
 ) -> Result<SensitivityRecord, CliError> {
     let total = sensitivity::evaluation_count(settings, subjects);
     let progress = Progress::new(total as u64, quiet);
     let started = Instant::now();
-    let study = sensitivity::run(model, settings, subjects, recommended, &|| progress.inc(1))
-        .map_err(failure)?;
+    let study = sensitivity::run_interruptible(
+        model,
+        settings,
+        subjects,
+        recommended,
+        &|| progress.inc(1),
+        interrupt,
+    )
+    .map_err(|e| match e {
+        sensitivity::SensitivityError::Interrupted => CliError::Interrupted("sensitivity".into()),
+        other => failure(other),
+    })?;
     progress.finish("sensitivity done");
     Ok(SensitivityRecord {
         study,
@@ -161,7 +175,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<(), CliError> {
     if let Some(keys) = &args.factors {
         settings = settings
             .with_factor_keys(keys)
-            .map_err(|e| CliError::Usage(format!("--factors: {e}")))?;
+            .map_err(|e| CliError::BadInput(format!("--factors: {e}")))?;
     }
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
@@ -179,7 +193,14 @@ pub fn run(args: &Args, quiet: bool) -> Result<(), CliError> {
             Some(dir) => run_designs(&model, dir)?,
             None => (paper_designs(&model), Vec::new()),
         };
-        let record = study_with_progress(&model, &settings, &subjects, &recommended, quiet)?;
+        let record = study_with_progress(
+            &model,
+            &settings,
+            &subjects,
+            &recommended,
+            quiet,
+            &Interrupt::new(),
+        )?;
         let study = &record.study;
         if args.json {
             super::print_json(&super::with_provenance(
@@ -220,32 +241,44 @@ pub fn run(args: &Args, quiet: bool) -> Result<(), CliError> {
 }
 
 /// The sensitivity options of `run`.
+/// A list of sensitivity factor keys that [`Settings::with_factor_keys`] accepts (clap exits
+/// with code 2 on an error).
+fn factor_keys(text: &str) -> Result<String, String> {
+    Settings::default()
+        .with_factor_keys(text)
+        .map(|_| text.to_string())
+        .map_err(|e| e.to_string())
+}
+
 #[derive(Debug, Clone, clap::Args)]
 pub struct RunArgs {
     /// Skip the one-at-a-time sensitivity study of the recommended designs.
     #[arg(long)]
     pub no_sensitivity: bool,
     /// Factors of the sensitivity study, comma-separated keys (default: all; see
-    /// `dither-opt sensitivity --help`).
-    #[arg(long)]
+    /// `dither-opt sensitivity --help`). Checked when the command line is read, before any
+    /// work.
+    #[arg(long, value_parser = factor_keys)]
     pub sensitivity_factors: Option<String>,
 }
 
 /// The study of a run's recommended designs (`designs`: label and design, in report order;
 /// the lowest-peak and lowest-total recommendations are checked for flips), or `None` with
-/// `--no-sensitivity`. Logs its cost on stderr unless quiet.
+/// `--no-sensitivity`. Logs its cost on stderr unless quiet. [`CliError::Interrupted`]
+/// once `interrupt` is requested.
 pub fn of_run(
     model: &Model,
     designs: &[(String, DesignPoint)],
     recommended: &[dither_opt::report::data::Recommendation],
     args: &RunArgs,
     quiet: bool,
+    interrupt: &Interrupt,
 ) -> Result<Option<SensitivityRecord>, CliError> {
     let mut settings = Settings::default();
     if let Some(keys) = &args.sensitivity_factors {
         settings = settings
             .with_factor_keys(keys)
-            .map_err(|e| CliError::Usage(format!("--sensitivity-factors: {e}")))?;
+            .map_err(|e| CliError::BadInput(format!("--sensitivity-factors: {e}")))?;
     }
     if args.no_sensitivity || !settings.in_run {
         return Ok(None);
@@ -264,7 +297,7 @@ pub fn of_run(
             sensitivity::evaluation_count(&settings, &subjects)
         );
     }
-    let record = study_with_progress(model, &settings, &subjects, &roles, quiet)?;
+    let record = study_with_progress(model, &settings, &subjects, &roles, quiet, interrupt)?;
     if !quiet {
         eprintln!(
             "sensitivity: {} evaluations in {:.1} s, {} flag(s)",

@@ -134,7 +134,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     // The command line is checked before the model is built (half a minute of work).
     if let Some(name) = &args.actuator {
         if !loaded.problem.actuators.contains(name) {
-            return Err(CliError::Usage(format!(
+            return Err(CliError::BadInput(format!(
                 "--actuator: expected a catalogue entry of {} ({:?}), found {name:?}",
                 loaded.source.name.display(),
                 loaded.problem.actuators.names()
@@ -142,13 +142,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
     }
     if !(args.amplitude.is_finite() && args.amplitude >= 0.0) {
-        return Err(CliError::Usage(format!(
+        return Err(CliError::BadInput(format!(
             "--amplitude: expected a voltage amplitude V0 >= 0 in V, found {}",
             args.amplitude
         )));
     }
     if !(args.frequency.is_finite() && args.frequency > 0.0) {
-        return Err(CliError::Usage(format!(
+        return Err(CliError::BadInput(format!(
             "--frequency: expected a positive dither frequency f0 in Hz, found {}",
             args.frequency
         )));
