@@ -87,6 +87,7 @@ pub struct PatchSetInput {
     #[serde(default)]
     pub polarities: Option<Vec<f64>>,
     /// Allowed voltage range [min, max], V (the amplifier's or the supplier's range).
+    #[serde(deserialize_with = "super::pair::exact")]
     pub voltage_range: [f64; 2],
     /// DC bias of the drive, V (Eq 18 extended). Default: the middle of `voltage_range`.
     #[serde(default)]
@@ -182,6 +183,7 @@ pub struct StackSetInput {
     /// Largest allowed elongation (length change) of the stack, m (Table 7: 3 mm).
     pub max_elongation: f64,
     /// Allowed voltage range [min, max], V (Table 7: 0-100 V).
+    #[serde(deserialize_with = "super::pair::exact")]
     pub voltage_range: [f64; 2],
     /// DC bias of the drive, V. Default: the middle of `voltage_range` (50 V for 0-100 V).
     #[serde(default)]
@@ -355,7 +357,11 @@ pub enum DriveInput {
         /// Range [min, max] of the relative band width searched: the band width becomes a
         /// design variable beside V0 and f0 (`relative_bandwidth` is then only the start's
         /// seed value). Default: none, the band width fixed.
-        #[serde(default, skip_serializing_if = "Option::is_none")]
+        #[serde(
+            default,
+            skip_serializing_if = "Option::is_none",
+            deserialize_with = "super::pair::optional"
+        )]
         bandwidth_range: Option<[f64; 2]>,
         /// Number of tones. Default 32.
         #[serde(default = "default_components")]

@@ -99,7 +99,11 @@ pub struct FrictionInput {
     pub wheel_shear_strength: Option<f64>,
     /// Decay velocities (v_1, v_2) of Eq 11, m/s; falling law only. Default [0.138, 6.9]
     /// (the paper's Eq 11).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "super::pair::optional"
+    )]
     pub decay_velocities: Option<[f64; 2]>,
     /// Friction memory ([`crate::contact::memory`]): the time constant of the first-order lag
     /// of the slip speed that sets mu_0, in s, or `"contact-transit"` for the contact

@@ -16,16 +16,16 @@ use crate::optimise::{SearchSettings, Settings, StopLimits};
 #[serde(deny_unknown_fields)]
 pub struct DesignInput {
     /// Range of the voltage amplitude V0 searched, V. Default [1, 50] V.
-    #[serde(default = "default_amplitude")]
+    #[serde(default = "default_amplitude", deserialize_with = "super::pair::exact")]
     pub amplitude_v: [f64; 2],
     /// Ranges of V0 for particular catalogue entries (by name), V, in place of
     /// `amplitude_v`: actuators differ in authority by orders of magnitude (the case
     /// study's rail stack blocks 1.6 kN per volt, a web patch pushes 23 N per volt), so one
     /// range is too wide for one and too narrow for the other. Default: none.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::pair::by_name")]
     pub amplitude_v_by_actuator: std::collections::BTreeMap<String, [f64; 2]>,
     /// Range of the dither frequency f0 searched, Hz. Default [1, 20] kHz.
-    #[serde(default = "default_frequency")]
+    #[serde(default = "default_frequency", deserialize_with = "super::pair::exact")]
     pub frequency_hz: [f64; 2],
     /// Catalogue entries to consider; empty means all.
     #[serde(default)]

@@ -4,6 +4,13 @@
 use std::fmt;
 use std::path::PathBuf;
 
+use super::validate::elide_echoes;
+
+/// Longest field path (characters) a message shows.
+const FIELD_CHARS: usize = 200;
+/// Longest message part (characters) a message shows.
+const PART_CHARS: usize = 2000;
+
 /// Where in which file a problem was found.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Location {
@@ -42,7 +49,12 @@ pub enum ProblemError {
         source: std::io::Error,
     },
     /// The TOML is malformed, a key is unknown or missing, or a value has the wrong type.
-    #[error("{location}: {field}: {message}")]
+    /// Echoed values are cut ([`super::elide_echoes`]): a 10 MB value is not repeated.
+    #[error(
+        "{location}: {}: {}",
+        elide_echoes(.field, FIELD_CHARS),
+        elide_echoes(.message, PART_CHARS)
+    )]
     Syntax {
         /// Where the error is.
         location: Location,
@@ -52,7 +64,12 @@ pub enum ProblemError {
         message: String,
     },
     /// A value parsed but is not physical or not consistent with the others.
-    #[error("{location}: {field}: expected {expected}, found {found}")]
+    #[error(
+        "{location}: {}: expected {}, found {}",
+        elide_echoes(.field, FIELD_CHARS),
+        elide_echoes(.expected, PART_CHARS),
+        elide_echoes(.found, PART_CHARS)
+    )]
     Invalid {
         /// Where the value is.
         location: Location,

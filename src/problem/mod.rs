@@ -8,6 +8,7 @@
 //! SI unless the key says otherwise (`speed_kmh`, `band_hz`).
 
 mod error;
+mod pair;
 mod source;
 mod validate;
 
@@ -31,8 +32,9 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 pub use error::{Location, ProblemError};
+pub use pair::Pair;
 pub use source::{SourceText, SpanMap};
-pub use validate::{Validator, Violation};
+pub use validate::{elide, elide_echoes, fmt_number, Found, Validator, Violation, ECHO_CHARS};
 
 /// The built-in case study (paper Sec 5), compiled in so that `dither-opt run` without a file
 /// runs it.
@@ -40,6 +42,9 @@ pub const CASE_STUDY_TOML: &str = include_str!("../../problems/paper-r220-freigh
 
 /// The name under which the built-in case study is reported.
 pub const CASE_STUDY_NAME: &str = "<built-in problems/paper-r220-freight.toml>";
+
+/// Longest problem name, characters: the name becomes a directory and heads every report.
+pub const MAX_NAME_CHARS: usize = 200;
 
 /// A whole problem file, as written (defaults filled in by serde).
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -94,6 +99,12 @@ impl Problem {
         let mut v = Validator::default();
         if self.name.trim().is_empty() {
             v.fail("name", "a non-empty problem name", "\"\"");
+        } else if self.name.chars().count() > MAX_NAME_CHARS {
+            v.fail(
+                "name",
+                format!("a problem name of at most {MAX_NAME_CHARS} characters"),
+                format!("{} characters", self.name.chars().count()),
+            );
         }
         v.section("operating", |v| self.operating.validate(v));
         v.section("wheel", |v| self.wheel.validate(v));
@@ -125,7 +136,7 @@ impl Problem {
                         simulation::SAMPLES_PER_PERIOD,
                         self.highest_frequency()
                     ),
-                    format!("{fs} Hz"),
+                    format!("{} Hz", fmt_number(fs)),
                 )
             });
         }

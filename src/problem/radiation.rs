@@ -20,7 +20,7 @@ use crate::wheel::PairMember;
 pub struct RadiationInput {
     /// Analysis band [low, high], Hz. Default [50, 12500] Hz (the one-third-octave bands
     /// 50 Hz – 12.5 kHz).
-    #[serde(default = "default_band")]
+    #[serde(default = "default_band", deserialize_with = "super::pair::exact")]
     pub band_hz: [f64; 2],
     /// Lateral distance of the receiver from the track centre line, m. Default 7.5 m
     /// (ISO 3095:2013 pass-by position; the paper's microphones, Sec 2 / Fig 1).

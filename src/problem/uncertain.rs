@@ -44,38 +44,82 @@ pub struct UncertainInput {
     pub seed: Option<u64>,
     /// Relative shift of every wheel mode's natural frequency, dimensionless (-0.01 = 1 %
     /// lower): wheel-to-wheel scatter, rim temperature, wear.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub wheel_frequency_shift: Option<Vec<f64>>,
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "super::pair::optional"
+    )]
+    pub wheel_frequency_shift: Option<[f64; 2]>,
     /// Factor on every wheel mode's damping (Eq 1), dimensionless (log scale).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub wheel_damping_factor: Option<Vec<f64>>,
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "super::pair::optional"
+    )]
+    pub wheel_damping_factor: Option<[f64; 2]>,
     /// Vehicle speed, km/h.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub speed_kmh: Option<Vec<f64>>,
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "super::pair::optional"
+    )]
+    pub speed_kmh: Option<[f64; 2]>,
     /// Static normal force, N.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub normal_force: Option<Vec<f64>>,
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "super::pair::optional"
+    )]
+    pub normal_force: Option<[f64; 2]>,
     /// Stationary lateral creepage gamma_2 (Eq 9), dimensionless.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub lateral_creepage: Option<Vec<f64>>,
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "super::pair::optional"
+    )]
+    pub lateral_creepage: Option<[f64; 2]>,
     /// Static friction coefficient mu_stat (Eq 11), dimensionless.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mu_static: Option<Vec<f64>>,
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "super::pair::optional"
+    )]
+    pub mu_static: Option<[f64; 2]>,
     /// Factor on both shear strengths of Eq 13, dimensionless (log scale).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shear_strength_factor: Option<Vec<f64>>,
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "super::pair::optional"
+    )]
+    pub shear_strength_factor: Option<[f64; 2]>,
     /// Factor on the friction memory's time constant, dimensionless (log scale).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub memory_time_factor: Option<Vec<f64>>,
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "super::pair::optional"
+    )]
+    pub memory_time_factor: Option<[f64; 2]>,
     /// Relative error of a tracking drive's frequency, dimensionless.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub tracking_error: Option<Vec<f64>>,
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "super::pair::optional"
+    )]
+    pub tracking_error: Option<[f64; 2]>,
     /// Receiver's lateral distance from the track centre line, m.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub receiver_distance: Option<Vec<f64>>,
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "super::pair::optional"
+    )]
+    pub receiver_distance: Option<[f64; 2]>,
     /// Receiver's height above the rail head, m.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub receiver_height: Option<Vec<f64>>,
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "super::pair::optional"
+    )]
+    pub receiver_height: Option<[f64; 2]>,
 }
 
 /// One uncertain input's range as the draw uses it.
@@ -103,7 +147,7 @@ impl UncertainRange {
 }
 
 impl UncertainInput {
-    fn keyed(&self) -> [(&'static str, &Option<Vec<f64>>, &'static str); 11] {
+    fn keyed(&self) -> [(&'static str, &Option<[f64; 2]>, &'static str); 11] {
         [
             (
                 "wheel_frequency_shift",
@@ -246,9 +290,9 @@ mod tests {
     fn input() -> UncertainInput {
         UncertainInput {
             scenarios: 8,
-            wheel_frequency_shift: Some(vec![-0.02, 0.01]),
-            wheel_damping_factor: Some(vec![0.5, 2.0]),
-            speed_kmh: Some(vec![30.0, 60.0]),
+            wheel_frequency_shift: Some([-0.02, 0.01]),
+            wheel_damping_factor: Some([0.5, 2.0]),
+            speed_kmh: Some([30.0, 60.0]),
             ..UncertainInput::default()
         }
     }
@@ -287,8 +331,8 @@ mod tests {
     #[test]
     fn bad_ranges_name_the_key() {
         let mut bad = input();
-        bad.speed_kmh = Some(vec![60.0, 30.0]);
-        bad.wheel_frequency_shift = Some(vec![-1.5, 0.0]);
+        bad.speed_kmh = Some([60.0, 30.0]);
+        bad.wheel_frequency_shift = Some([-1.5, 0.0]);
         bad.scenarios = 0;
         let mut v = Validator::default();
         bad.validate(&mut v);

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
-use super::Validator;
+use super::{fmt_number, Validator};
 
 /// The wheel section of the problem file.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -377,11 +377,28 @@ impl WheelGeometry {
             );
         }
         if self.hub_radius >= rim_inner {
-            v.fail(
-                "hub_radius",
-                format!("a hub radius below the rim's inner radius ({rim_inner} m), m"),
-                self.hub_radius,
-            );
+            // Blame the key that is out of range on its own; where neither is, name both.
+            let radius = wheel.rolling_radius;
+            if self.rim_thickness >= radius && self.hub_radius < radius {
+                v.fail(
+                    "rim_thickness",
+                    format!(
+                        "a rim thickness below rolling_radius - hub_radius ({} m), m",
+                        fmt_number(radius - self.hub_radius)
+                    ),
+                    self.rim_thickness,
+                );
+            } else {
+                v.fail(
+                    "hub_radius",
+                    format!(
+                        "a hub radius below the rim's inner radius, rolling_radius - \
+                         rim_thickness ({} m), m",
+                        fmt_number(rim_inner)
+                    ),
+                    self.hub_radius,
+                );
+            }
         }
         let half = 0.5 * self.web_thickness;
         if self.web_position - half < 0.0 || self.web_position + half > self.rim_width {
