@@ -101,7 +101,11 @@ pub struct PatchSetInput {
 
 /// Angular positions of the patches of a set.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(untagged)]
+#[serde(
+    untagged,
+    expecting = "expected a list of angles in degrees ([0.0, 90.0]) or an even spacing \
+                 ({ count = 4, first_deg = 0.0 })"
+)]
 pub enum PatchAngles {
     /// An explicit list, degrees (`angles = [0.0, 90.0]`).
     List(Vec<f64>),

@@ -131,7 +131,7 @@ pub const DEFAULT_DECAY_VELOCITIES: [f64; 2] = [0.138, 6.9];
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(
     untagged,
-    expecting = "a time constant in s (a number) or \"contact-transit\""
+    expecting = "expected a time constant in s (a number) or \"contact-transit\""
 )]
 pub enum MemoryTime {
     /// The time constant, s.

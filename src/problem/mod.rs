@@ -8,8 +8,10 @@
 //! SI unless the key says otherwise (`speed_kmh`, `band_hz`).
 
 mod error;
+mod locate;
 mod pair;
 mod source;
+mod units;
 mod validate;
 
 pub mod actuators;
@@ -34,6 +36,7 @@ use sha2::{Digest, Sha256};
 pub use error::{Location, ProblemError};
 pub use pair::Pair;
 pub use source::{SourceText, SpanMap};
+pub use units::unit_of;
 pub use validate::{elide, elide_echoes, fmt_number, Found, Validator, Violation, ECHO_CHARS};
 
 /// The built-in case study (paper Sec 5), compiled in so that `dither-opt run` without a file
@@ -194,18 +197,8 @@ impl LoadedProblem {
     /// Parses and checks a text; data files are resolved against `base_dir`.
     pub fn from_source(source: SourceText, base_dir: PathBuf) -> Result<Self, ProblemError> {
         let spans = SpanMap::build(&source.text);
-        let problem: Problem = toml::from_str(&source.text).map_err(|err| {
-            let offset = err.span().map(|s| s.start);
-            let field = offset
-                .and_then(|o| spans.path_at(o))
-                .unwrap_or("(top level)")
-                .to_string();
-            ProblemError::Syntax {
-                location: source.location(offset),
-                field,
-                message: plain_message(err.message()),
-            }
-        })?;
+        let problem: Problem = toml::from_str(&source.text)
+            .map_err(|err| locate::syntax_error(&source, &spans, &err))?;
         let loaded = Self {
             hash: sha256_hex(source.text.as_bytes()),
             problem,
@@ -237,6 +230,16 @@ impl LoadedProblem {
         SourceText::read(&path).map_err(|err| {
             let offset = self.spans.span(field).map(|s| s.start);
             let reason = match err {
+                // Text that is not UTF-8: located in the data file, about the key naming it.
+                ProblemError::Syntax {
+                    location, message, ..
+                } => {
+                    return ProblemError::Syntax {
+                        location,
+                        field: field.to_string(),
+                        message,
+                    }
+                }
                 ProblemError::Io { source, .. } => source.to_string(),
                 other => other.to_string(),
             };
@@ -248,16 +251,6 @@ impl LoadedProblem {
             }
         })
     }
-}
-
-/// Rewrites serde's Rust type names into what an engineer expects.
-fn plain_message(message: &str) -> String {
-    message
-        .trim()
-        .replace("expected f64", "expected a number (float)")
-        .replace("expected u64", "expected a whole number")
-        .replace("expected usize", "expected a whole number")
-        .replace("expected u32", "expected a whole number")
 }
 
 /// SHA-256 of bytes as lower-case hex.

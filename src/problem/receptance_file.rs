@@ -259,10 +259,9 @@ pub fn load(loaded: &LoadedProblem) -> Result<Option<ImportedReceptance>, Proble
     let source = loaded.read_data_file(path, "track.receptance_file")?;
     parse(&source.text)
         .map(Some)
-        .map_err(|e| ProblemError::Invalid {
+        .map_err(|e| ProblemError::Syntax {
             location: source.location_at(e.line, Some(e.column)),
             field: "track.receptance_file".to_string(),
-            expected: e.message,
-            found: format!("line {}", e.line),
+            message: e.message,
         })
 }

@@ -27,21 +27,51 @@ impl SourceText {
         }
     }
 
-    /// Reads a file into a source text.
+    /// Reads a file into a source text. Bytes that are not UTF-8 are reported at the line and
+    /// column of the first of them.
     pub fn read(path: &Path) -> Result<Self, ProblemError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ProblemError::Io {
+        let bytes = std::fs::read(path).map_err(|source| ProblemError::Io {
             file: path.to_path_buf(),
             source,
         })?;
-        Ok(Self::new(path, text))
+        match String::from_utf8(bytes) {
+            Ok(text) => Ok(Self::new(path, text)),
+            Err(err) => Err(Self::not_utf8(path, err.as_bytes())),
+        }
+    }
+
+    /// The error for bytes that are not UTF-8 text: the location of the first bad byte and,
+    /// for a problem file, the key whose value holds it.
+    fn not_utf8(path: &Path, bytes: &[u8]) -> ProblemError {
+        let valid = match std::str::from_utf8(bytes) {
+            Ok(_) => bytes.len(),
+            Err(err) => err.valid_up_to(),
+        };
+        // The valid prefix locates the byte; the text read lossily names the key.
+        let lossy = Self::new(path, String::from_utf8_lossy(bytes).into_owned());
+        let field = SpanMap::build(&lossy.text)
+            .path_at(valid)
+            .unwrap_or("(top level)")
+            .to_string();
+        let bad = bytes.get(valid).copied().unwrap_or_default();
+        ProblemError::Syntax {
+            location: lossy.location(Some(valid)),
+            field,
+            message: format!("not UTF-8 text (byte 0x{bad:02x}); save the file as UTF-8"),
+        }
     }
 
     /// The 1-based line and column of a byte offset.
+    /// Columns count characters; an offset inside a character counts from its start.
     pub fn line_column(&self, offset: usize) -> (usize, usize) {
-        let offset = offset.min(self.text.len());
+        let mut offset = offset.min(self.text.len());
+        while !self.text.is_char_boundary(offset) {
+            offset -= 1;
+        }
         let before = &self.text[..offset];
         let line = before.matches('\n').count() + 1;
-        let column = before.rfind('\n').map_or(offset, |nl| offset - nl - 1) + 1;
+        let line_start = before.rfind('\n').map_or(0, |nl| nl + 1);
+        let column = before[line_start..].chars().count() + 1;
         (line, column)
     }
 
@@ -79,17 +109,19 @@ fn clamp_u32(value: usize) -> u32 {
 /// `actuators.stack[0].length`), built once after a successful parse.
 #[derive(Debug, Default, Clone)]
 pub struct SpanMap {
+    /// Key path and span of each value.
     entries: Vec<(String, Range<usize>)>,
+    /// Key path and span of each key as written (an unknown key's error points at it).
+    keys: Vec<(String, Range<usize>)>,
 }
 
 impl SpanMap {
-    /// Walks a TOML document; a document that does not parse gives an empty map (the parse
-    /// error is reported elsewhere).
+    /// Walks a TOML document; of a document that does not parse, the part the parser
+    /// recovers (so that a syntax error names its key; the error is reported elsewhere).
     pub fn build(text: &str) -> Self {
         let mut map = SpanMap::default();
-        if let Ok(doc) = DeTable::parse(text) {
-            map.walk_table("", doc.get_ref());
-        }
+        let (doc, _errors) = DeTable::parse_recoverable(text);
+        map.walk_table("", doc.get_ref());
         map
     }
 
@@ -100,6 +132,7 @@ impl SpanMap {
             } else {
                 format!("{prefix}.{}", key.get_ref())
             };
+            self.keys.push((path.clone(), key.span()));
             self.walk_value(&path, value);
         }
     }
@@ -130,13 +163,22 @@ impl SpanMap {
         }
     }
 
-    /// The innermost key path whose value contains a byte offset (for parser errors, which
-    /// carry a span but not the path).
+    /// The innermost key path whose key or value contains a byte offset (for parser errors,
+    /// which carry a span but not the path).
     pub fn path_at(&self, offset: usize) -> Option<&str> {
-        self.entries
+        self.keys
             .iter()
+            .chain(&self.entries)
             .filter(|(_, span)| span.start <= offset && offset <= span.end)
             .min_by_key(|(_, span)| span.end - span.start)
             .map(|(path, _)| path.as_str())
+    }
+
+    /// The span of a key as written (for a key path that is in the text).
+    pub fn key_span(&self, path: &str) -> Option<Range<usize>> {
+        self.keys
+            .iter()
+            .find(|(p, _)| p == path)
+            .map(|(_, span)| span.clone())
     }
 }
