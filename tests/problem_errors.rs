@@ -114,7 +114,7 @@ fn wrong_type_names_the_key_and_line() {
     let msg = message(&err);
     assert!(msg.starts_with(&format!("edited.toml:{line}:")), "{msg}");
     assert!(msg.contains("operating.speed_kmh"), "{msg}");
-    assert!(msg.contains("expected") && msg.contains("float"), "{msg}");
+    assert!(msg.contains("expected a number in km/h"), "{msg}");
 }
 
 #[test]
@@ -351,4 +351,304 @@ fn pass_by_shorter_than_the_vehicle_is_refused() {
     let msg = message(&err);
     assert!(msg.contains("listener.span"), "{msg}");
     assert!(msg.contains("vehicle_length"), "{msg}");
+}
+
+/// Replaces the first line starting with `key_prefix` after the `entry`-th (0-based)
+/// `[[actuators.entry]]` header.
+fn replace_in_entry<'a>(
+    entry: usize,
+    key_prefix: &'a str,
+    new_line: &'a str,
+) -> impl Fn(&str) -> String + 'a {
+    move |text: &str| {
+        let mut headers = 0;
+        let mut done = false;
+        let out: Vec<String> = text
+            .lines()
+            .map(|l| {
+                if l.starts_with("[[actuators.entry]]") {
+                    headers += 1;
+                }
+                if !done && headers == entry + 1 && l.trim_start().starts_with(key_prefix) {
+                    done = true;
+                    new_line.to_string()
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect();
+        assert!(done, "no {key_prefix} in entry {entry}");
+        out.join("\n")
+    }
+}
+
+/// Loads an edited case study and checks the error's field, its line (that of `needle`,
+/// the edited line) and a part of its message.
+fn assert_error_at(edit: impl Fn(&str) -> String, needle: &str, field: &str, says: &str) {
+    let text = edit(CASE_STUDY_TOML);
+    let line = line_of(&text, needle);
+    let err = load_edited(edit).expect_err(field);
+    let msg = message(&err);
+    assert_eq!(err.field(), Some(field), "{msg}");
+    assert!(
+        msg.starts_with(&format!("edited.toml:{line}:")),
+        "line {line}: {msg}"
+    );
+    assert!(msg.contains(says), "{says}: {msg}");
+}
+
+#[test]
+fn a_range_with_a_third_value_is_refused_at_its_key_with_its_unit() {
+    let cases = [
+        (
+            "decay_velocities = [0.138, 6.9, 7.0]",
+            "contact.friction.decay_velocities",
+            "m/s",
+        ),
+        ("band_hz = [50.0, 20000.0, 1.0]", "radiation.band_hz", "Hz"),
+        (
+            "frequency_hz = [1000.0, 20000.0, 1.0]",
+            "design.frequency_hz",
+            "Hz",
+        ),
+        (
+            "rail-stack = [1.0, 50.0, 2.0]",
+            "design.amplitude_v_by_actuator.rail-stack",
+            "V",
+        ),
+        (
+            "speed_kmh = [30.0, 60.0, 70.0]",
+            "robust.uncertain.speed_kmh",
+            "km/h",
+        ),
+    ];
+    for (line, field, unit) in cases {
+        let key = line.split(" = ").next().expect("key");
+        let edit = |t: &str| {
+            let from = t
+                .lines()
+                .find(|l| l.starts_with(&format!("{key} = [")))
+                .expect("key in the case study");
+            t.replacen(from, line, 1)
+        };
+        let says = format!("expected 2 values [min, max] in {unit}, found 3");
+        assert_error_at(edit, line, field, &says);
+    }
+    let edit = replace_in_entry(1, "voltage_range", "voltage_range = [-200.0, 200.0, 0.0]");
+    assert_error_at(
+        edit,
+        "voltage_range = [-200.0, 200.0, 0.0]",
+        "actuators.entry[1].voltage_range",
+        "expected 2 values [min, max] in V, found 3",
+    );
+    let edit = replace_line("frequency_hz = [", "frequency_hz = [1000.0]");
+    assert_error_at(
+        edit,
+        "frequency_hz = [1000.0]",
+        "design.frequency_hz",
+        "found 1",
+    );
+}
+
+#[test]
+fn errors_in_a_catalogue_entry_name_the_entry_and_the_key() {
+    assert_error_at(
+        replace_in_entry(0, "length", "length = \"long\""),
+        "length = \"long\"",
+        "actuators.entry[0].length",
+        "expected a number in m, found string \"long\"",
+    );
+    assert_error_at(
+        replace_in_entry(1, "thickness", "thickness = \"thin\""),
+        "thickness = \"thin\"",
+        "actuators.entry[1].thickness",
+        "expected a number in m",
+    );
+    assert_error_at(
+        replace_in_entry(2, "d31", "d31 = true"),
+        "d31 = true",
+        "actuators.entry[2].material.d31",
+        "expected a number in m/V, found boolean `true`",
+    );
+    assert_error_at(
+        replace_in_entry(0, "mechanics", "mechanics = \"rood\""),
+        "mechanics = \"rood\"",
+        "actuators.entry[0].mechanics",
+        "unknown variant `rood`",
+    );
+    assert_error_at(
+        replace_in_entry(1, "kind", "kind = \"wheel_patch\""),
+        "kind = \"wheel_patch\"",
+        "actuators.entry[1].kind",
+        "did you mean `wheel_patches`?",
+    );
+    assert_error_at(
+        replace_in_entry(1, "thickness", "thickness = 0.02\nthicknes = 0.02"),
+        "thicknes = 0.02",
+        "actuators.entry[1].thicknes",
+        "unknown field `thicknes`",
+    );
+    assert_error_at(
+        replace_in_entry(
+            3,
+            "drive",
+            "drive = { kind = \"random\", relative_bandwidth = 0.01, components = \"many\" }",
+        ),
+        "components = \"many\"",
+        "actuators.entry[3].drive.components",
+        "expected a whole number",
+    );
+}
+
+#[test]
+fn an_unknown_key_in_a_nested_table_names_the_table_and_the_nearest_key() {
+    assert_error_at(
+        replace_line("rim_thickness", "rim_thicknes = 0.075"),
+        "rim_thicknes = 0.075",
+        "wheel.geometry.rim_thicknes",
+        "did you mean `rim_thickness`?",
+    );
+    assert_error_at(
+        replace_line("cant", "cnat = 0.136"),
+        "cnat = 0.136",
+        "operating.curve.cnat",
+        "unknown field `cnat`",
+    );
+    assert_error_at(
+        insert_after("[simulation.disturbance]", "lateral_impulse_ns = 1.0"),
+        "lateral_impulse_ns = 1.0",
+        "simulation.disturbance.lateral_impulse_ns",
+        "did you mean `lateral_impulse`?",
+    );
+    let edit = replace_line("speed_kmh", "speed_kmh = 45.0\nsalt = 3");
+    let msg = message(&load_edited(edit).unwrap_err());
+    assert!(
+        msg.contains("operating.salt") && !msg.contains("did you mean"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn a_string_for_a_number_says_a_number_and_the_unit_of_the_key() {
+    assert_error_at(
+        replace_line("band_hz", "band_hz = [\"low\", 20000.0]"),
+        "band_hz = [\"low\", 20000.0]",
+        "radiation.band_hz[0]",
+        "expected a number in Hz, found string \"low\"",
+    );
+    assert_error_at(
+        replace_line("squeal_prominence_db", "squeal_prominence_db = \"20\""),
+        "squeal_prominence_db = \"20\"",
+        "radiation.squeal_prominence_db",
+        "expected a number in dB",
+    );
+    assert_error_at(
+        replace_line("seed", "seed = \"one\""),
+        "seed = \"one\"",
+        "seed",
+        "expected a whole number (0 or more), found string \"one\"",
+    );
+}
+
+#[test]
+fn an_absurd_rim_thickness_is_blamed_on_itself_in_few_digits() {
+    let edit = replace_line("rim_thickness", "rim_thickness = 1e300");
+    let err = load_edited(edit).unwrap_err();
+    let msg = message(&err);
+    assert_eq!(err.field(), Some("wheel.geometry.rim_thickness"), "{msg}");
+    assert!(msg.ends_with("found 1e300"), "{msg}");
+    assert!(msg.contains("(0.315 m)"), "{msg}");
+    // Only the hub too large: the message names both keys of the check.
+    let msg = message(&load_edited(replace_line("hub_radius", "hub_radius = 0.4")).unwrap_err());
+    assert!(
+        msg.contains("wheel.geometry.hub_radius") && msg.contains("rim_thickness (0.385 m)"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn bytes_that_are_not_utf8_are_located_and_exit_2() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let mut bytes = CASE_STUDY_TOML.as_bytes().to_vec();
+    let at = CASE_STUDY_TOML.find("seed = 1").expect("seed") + "seed = ".len();
+    bytes.splice(at..at, [b'\xff']);
+    let path = dir.path().join("latin1.toml");
+    std::fs::write(&path, &bytes).expect("write");
+    let line = line_of(CASE_STUDY_TOML, "seed = 1");
+    let msg = message(&LoadedProblem::load(Some(&path)).unwrap_err());
+    assert!(
+        msg.contains(&format!("latin1.toml:{line}:8: seed:")),
+        "{msg}"
+    );
+    assert!(msg.contains("not UTF-8 text"), "{msg}");
+    let out = Command::new(env!("CARGO_BIN_EXE_dither-opt"))
+        .arg("check")
+        .arg(&path)
+        .output()
+        .expect("run");
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("not UTF-8 text"), "{stderr}");
+}
+
+#[test]
+fn a_receptance_file_error_says_expected_once() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::write(
+        dir.path().join("short.csv"),
+        "frequency_hz,vertical_re,vertical_im,lateral_re,lateral_im\n",
+    )
+    .expect("write csv");
+    let text = CASE_STUDY_TOML.replace("[track]", "[track]\nreceptance_file = \"short.csv\"");
+    let loaded = LoadedProblem::from_source(
+        SourceText::new("edited.toml", text),
+        dir.path().to_path_buf(),
+    )
+    .expect("the problem itself is valid");
+    let err = dither_opt::problem::receptance_file::load(&loaded).unwrap_err();
+    let msg = message(&err);
+    assert!(
+        msg.contains("short.csv:") && msg.contains("track.receptance_file"),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("expected at least 8 frequencies, found 0"),
+        "{msg}"
+    );
+    assert!(
+        !msg.contains("expected expected") && !msg.contains("found line"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn a_huge_value_is_refused_without_being_echoed_whole() {
+    let huge = "x".repeat(10 << 20);
+    let edit = |t: &str| {
+        t.replacen(
+            "name = \"paper-r220-freight\"",
+            &format!("name = \"{huge}\""),
+            1,
+        )
+    };
+    let err = load_edited(edit).unwrap_err();
+    let msg = message(&err);
+    assert_eq!(err.field(), Some("name"), "{}", &msg[..200.min(msg.len())]);
+    assert!(
+        msg.contains("at most 200 characters") && msg.len() < 300,
+        "{msg}"
+    );
+    let edit = |t: &str| t.replacen("seed = 1", &format!("seed = \"{huge}\""), 1);
+    let msg = message(&load_edited(edit).unwrap_err());
+    assert!(
+        msg.contains("... (10485760 bytes)") && msg.len() < 300,
+        "{msg}"
+    );
+    let edit = |t: &str| t.replacen("seed = 1", &format!("{huge} = 1"), 1);
+    let msg = message(&load_edited(edit).unwrap_err());
+    assert!(
+        msg.contains("unknown field") && msg.len() < 2000,
+        "{}",
+        msg.len()
+    );
 }

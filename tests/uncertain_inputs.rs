@@ -47,7 +47,7 @@ fn bad_uncertain_inputs_name_the_file_line_and_key() {
             "wheel_damping_factor = [0.5, 2.0]",
             "wheel_damping_factor = [0.5, 2.0, 4.0]",
             "robust.uncertain.wheel_damping_factor",
-            "two values",
+            "expected 2 values [min, max] (factor), found 3",
         ),
         (
             "statistic = \"worst\"             # worst case over the nominal and the scenarios",

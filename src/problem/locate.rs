@@ -100,10 +100,7 @@ fn tagged_entry_error(
 
 /// Reads one catalogue entry (without its `kind`) as the struct of that kind; `None` for a
 /// kind that is not one (serde's own error says so at the `kind` key).
-fn read_actuator(
-    kind: &str,
-    entry: Spanned<DeValue<'_>>,
-) -> Option<Result<(), toml::de::Error>> {
+fn read_actuator(kind: &str, entry: Spanned<DeValue<'_>>) -> Option<Result<(), toml::de::Error>> {
     let de = ValueDeserializer::from(entry);
     match kind {
         "wheel_patches" => Some(PatchSetInput::deserialize(de).map(drop)),
@@ -134,9 +131,9 @@ fn key_inside(
     if let Some(count) = message.strip_prefix(&format!("expected {}, found ", pair::EXPECTED)) {
         // A range of the wrong length: the one array of that length.
         let count: usize = count.parse().ok()?;
-        let mut matching = table.iter().filter(|(_, value)| {
-            value.get_ref().as_array().is_some_and(|a| a.len() == count)
-        });
+        let mut matching = table
+            .iter()
+            .filter(|(_, value)| value.get_ref().as_array().is_some_and(|a| a.len() == count));
         let (key, _) = matching.next()?;
         return match matching.next() {
             Some(_) => None,
@@ -280,11 +277,17 @@ mod tests {
             "expected a number in Hz, found string \"a\""
         );
         assert_eq!(
-            plain_message("invalid type: string \"x\", expected u32", "wheel.mesh.max_nodal_diameters"),
+            plain_message(
+                "invalid type: string \"x\", expected u32",
+                "wheel.mesh.max_nodal_diameters"
+            ),
             "expected a whole number (0 or more), found string \"x\""
         );
         assert_eq!(
-            plain_message("expected 2 values [min, max], found 3", "actuators.entry[0].voltage_range"),
+            plain_message(
+                "expected 2 values [min, max], found 3",
+                "actuators.entry[0].voltage_range"
+            ),
             "expected 2 values [min, max] in V, found 3"
         );
     }

@@ -152,7 +152,10 @@ mod tests {
             unit_of("design.amplitude_v_by_actuator.rail-stack"),
             Some("V")
         );
-        assert_eq!(unit_of("robust.uncertain.memory_time_factor"), Some("(factor)"));
+        assert_eq!(
+            unit_of("robust.uncertain.memory_time_factor"),
+            Some("(factor)")
+        );
         assert_eq!(unit_of("seed"), None);
         assert_eq!(unit_of("actuators.entry[1].count"), None);
         assert_eq!(with_unit("a number", "radiation.band_hz"), "a number in Hz");

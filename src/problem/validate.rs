@@ -271,10 +271,16 @@ mod tests {
     #[test]
     fn long_echoes_are_cut_and_their_size_said() {
         let long = "x".repeat(1000);
-        let cut = elide_echoes(&format!("invalid type: string \"{long}\", expected `a`"), 500);
+        let cut = elide_echoes(
+            &format!("invalid type: string \"{long}\", expected `a`"),
+            500,
+        );
         assert!(cut.contains("... (1000 bytes)\", expected `a`"), "{cut}");
         assert!(cut.len() < 200, "{cut}");
         assert_eq!(elide_echoes("a \"short\" one", 500), "a \"short\" one");
-        assert_eq!(elide(&"\u{e9}".repeat(61), 60).len(), 120 + "... (122 bytes)".len());
+        assert_eq!(
+            elide(&"\u{e9}".repeat(61), 60).len(),
+            120 + "... (122 bytes)".len()
+        );
     }
 }
