@@ -18,6 +18,7 @@ mod optimiser_resolution;
 mod optimiser_run;
 mod patch_rotation;
 mod problem_errors;
+mod problem_fuzz;
 mod radiation;
 mod report;
 mod robust_design;

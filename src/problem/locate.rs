@@ -48,7 +48,8 @@ pub(super) fn syntax_error(
         }
     }
     ProblemError::Syntax {
-        location: source.location(offset),
+        // An error without a span (a missing top-level key) is at the top of the file.
+        location: source.location(Some(offset.unwrap_or(0))),
         message: plain_message(&message, &field),
         field,
     }

@@ -214,9 +214,10 @@ impl LoadedProblem {
 
     /// Turns a violation into an error located in this problem's file.
     pub fn invalid(&self, violation: Violation) -> ProblemError {
-        let offset = self.spans.span(&violation.field).map(|s| s.start);
+        // A key absent with every table above it is reported at the top of the file.
+        let offset = self.spans.span(&violation.field).map_or(0, |s| s.start);
         ProblemError::Invalid {
-            location: self.source.location(offset),
+            location: self.source.location(Some(offset)),
             field: violation.field,
             expected: violation.expected,
             found: violation.found,
