@@ -488,6 +488,27 @@ fn errors_in_a_catalogue_entry_name_the_entry_and_the_key() {
         "actuators.entry[1].thicknes",
         "unknown field `thicknes`",
     );
+    // A missing key: at the entry's header.
+    let entry_1 = |t: &str| {
+        let mut headers = t.match_indices("[[actuators.entry]]").map(|(i, _)| i);
+        let second = headers.nth(1).expect("two entries");
+        let kind = second + t[second..].find("kind = ").expect("kind");
+        let end = kind + t[kind..].find('\n').expect("line end") + 1;
+        format!("{}{}", &t[..kind], &t[end..])
+    };
+    let text = entry_1(CASE_STUDY_TOML);
+    let header = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| l.starts_with("[[actuators.entry]]"))
+        .nth(1)
+        .map(|(i, _)| i + 1)
+        .expect("second header");
+    let err = load_edited(entry_1).unwrap_err();
+    let msg = message(&err);
+    assert_eq!(err.field(), Some("actuators.entry[1]"), "{msg}");
+    assert!(msg.starts_with(&format!("edited.toml:{header}:")), "{msg}");
+    assert!(msg.contains("missing field `kind`"), "{msg}");
     assert_error_at(
         replace_in_entry(
             3,

@@ -99,12 +99,15 @@ pub struct PatchSetInput {
     pub material: PatchMaterialInput,
 }
 
+/// Largest number of evenly spaced patches of a set (one a degree).
+pub const MAX_PATCHES: u32 = 360;
+
 /// Angular positions of the patches of a set.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(
     untagged,
     expecting = "expected a list of angles in degrees ([0.0, 90.0]) or an even spacing \
-                 ({ count = 4, first_deg = 0.0 })"
+                 ({ count = 4, first_deg = 0.0 }, count at most 360)"
 )]
 pub enum PatchAngles {
     /// An explicit list, degrees (`angles = [0.0, 90.0]`).
@@ -118,7 +121,8 @@ pub enum PatchAngles {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EvenAngles {
-    /// Number of patches.
+    /// Number of patches, at most [`MAX_PATCHES`].
+    #[serde(deserialize_with = "super::bounded::at_most::<_, MAX_PATCHES>")]
     pub count: u32,
     /// Angle of the first patch from the contact, degrees. Default 0.
     #[serde(default)]

@@ -14,7 +14,7 @@ use serde::Deserialize;
 use toml::de::{DeTable, DeValue, ValueDeserializer};
 use toml::Spanned;
 
-use super::actuators::{PatchSetInput, StackSetInput};
+use super::actuators::{ActuatorInput, PatchSetInput, StackSetInput};
 use super::units::with_unit;
 use super::{pair, ProblemError, SourceText, SpanMap};
 
@@ -84,17 +84,25 @@ fn tagged_entry_error(
         let DeValue::Table(table) = entry.get_ref() else {
             return None;
         };
-        let kind = table.get("kind")?.get_ref().as_str()?;
+        let kind = table.get("kind");
         let fields: DeTable<'_> = table
             .iter()
             .filter(|(k, _)| k.get_ref() != "kind")
             .map(|(k, v)| (k.clone(), v.clone()))
             .collect();
-        let entry = Spanned::new(entry.span(), DeValue::Table(fields));
-        let result = read_actuator(kind, entry)?;
-        if let Err(e) = result {
-            return Some((e.span(), e.message().to_string()));
+        let fields = Spanned::new(entry.span(), DeValue::Table(fields));
+        match kind.and_then(|k| k.get_ref().as_str()) {
+            Some(name) => match read_actuator(name, fields) {
+                Some(Ok(())) => continue,
+                Some(Err(e)) => return Some((e.span(), e.message().to_string())),
+                None => {}
+            },
+            None => {}
         }
+        // No kind, or not one: serde's own message, at the kind or the entry.
+        let err = ActuatorInput::deserialize(ValueDeserializer::from(entry.clone())).err()?;
+        let span = kind.map_or_else(|| entry.span(), Spanned::span);
+        return Some((Some(span), err.message().to_string()));
     }
     None
 }
@@ -192,7 +200,8 @@ pub(super) fn plain_message(message: &str, field: &str) -> String {
     let mut message = message
         .trim()
         .replace("expected f64", "expected a number")
-        .replace("expected f32", "expected a number");
+        .replace("expected f32", "expected a number")
+        .replace("expected variant identifier", "expected a name (string)");
     for whole in ["u8", "u16", "u32", "u64", "usize"] {
         message = message.replace(
             &format!("expected {whole}"),

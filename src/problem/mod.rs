@@ -7,6 +7,7 @@
 //! `[objectives]`, `[constraints]`, `[optimiser]`. Unknown keys are errors. Quantities are
 //! SI unless the key says otherwise (`speed_kmh`, `band_hz`).
 
+mod bounded;
 mod error;
 mod locate;
 mod pair;
