@@ -273,7 +273,7 @@ proptest! {
         let result = load(text);
         let elapsed = start.elapsed();
         let n = CASES.fetch_add(1, Ordering::Relaxed) + 1;
-        if n % 10_000 == 0 {
+        if n.is_multiple_of(10_000) {
             eprintln!("problem_fuzz: {n} cases");
         }
         prop_assert!(elapsed < Duration::from_secs(10), "took {elapsed:?}");

@@ -91,13 +91,12 @@ fn tagged_entry_error(
             .map(|(k, v)| (k.clone(), v.clone()))
             .collect();
         let fields = Spanned::new(entry.span(), DeValue::Table(fields));
-        match kind.and_then(|k| k.get_ref().as_str()) {
-            Some(name) => match read_actuator(name, fields) {
+        if let Some(name) = kind.and_then(|k| k.get_ref().as_str()) {
+            match read_actuator(name, fields) {
                 Some(Ok(())) => continue,
                 Some(Err(e)) => return Some((e.span(), e.message().to_string())),
                 None => {}
-            },
-            None => {}
+            }
         }
         // No kind, or not one: serde's own message, at the kind or the entry.
         let err = ActuatorInput::deserialize(ValueDeserializer::from(entry.clone())).err()?;
