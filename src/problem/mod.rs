@@ -5,7 +5,9 @@
 //! `[operating]` (speed, normal force, creepage), `[wheel]`, `[track]`, `[contact]`,
 //! `[actuators]`, `[radiation]`, `[simulation]`, and the design problem: `[design]`,
 //! `[objectives]`, `[constraints]`, `[optimiser]`. Unknown keys are errors. Quantities are
-//! SI unless the key says otherwise (`speed_kmh`, `band_hz`).
+//! SI unless the key says otherwise (`speed_kmh`, `band_hz`); a range `[min, max]` is exactly
+//! two numbers. A parse error names the key (`actuators.entry[1].length`), its line and
+//! column, its unit, and for a misspelt key the nearest allowed one.
 
 mod bounded;
 mod error;

@@ -106,7 +106,7 @@ fn clamp_u32(value: usize) -> u32 {
 }
 
 /// Byte spans of every key path in a TOML document (`track.lateral.pad_stiffness`,
-/// `actuators.stack[0].length`), built once after a successful parse.
+/// `actuators.stack[0].length`), built once per text.
 #[derive(Debug, Default, Clone)]
 pub struct SpanMap {
     /// Key path and span of each value.
