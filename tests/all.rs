@@ -17,6 +17,7 @@ mod optimiser_fronts;
 mod optimiser_resolution;
 mod optimiser_run;
 mod patch_rotation;
+mod problem_edits;
 mod problem_errors;
 mod problem_fuzz;
 mod radiation;

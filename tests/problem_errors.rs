@@ -1,48 +1,13 @@
 //! Bad input gets one clear message naming the file, the line, the field and what was
 //! expected; the CLI exits with code 2 and writes nothing.
 
-use std::path::PathBuf;
 use std::process::Command;
 
-use dither_opt::problem::{LoadedProblem, ProblemError, SourceText, CASE_STUDY_TOML};
+use dither_opt::problem::{LoadedProblem, SourceText, CASE_STUDY_TOML};
 
-/// Loads the case study with one line replaced (or inserted after a header).
-fn load_edited(edit: impl Fn(&str) -> String) -> Result<LoadedProblem, ProblemError> {
-    let text = edit(CASE_STUDY_TOML);
-    let base = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("problems");
-    LoadedProblem::from_source(SourceText::new("edited.toml", text), base)
-}
-
-fn replace_line<'a>(key_prefix: &'a str, new_line: &'a str) -> impl Fn(&str) -> String + 'a {
-    let owned = new_line.to_string();
-    move |text: &str| {
-        let mut found = false;
-        let out: Vec<String> = text
-            .lines()
-            .map(|l| {
-                if !found && l.trim_start().starts_with(key_prefix) {
-                    found = true;
-                    owned.clone()
-                } else {
-                    l.to_string()
-                }
-            })
-            .collect();
-        assert!(found, "no line starting with {key_prefix}");
-        out.join("\n")
-    }
-}
-
-fn line_of(text: &str, needle: &str) -> usize {
-    text.lines()
-        .position(|l| l.contains(needle))
-        .expect("needle present")
-        + 1
-}
-
-fn message(err: &ProblemError) -> String {
-    err.to_string()
-}
+use crate::problem_edits::{
+    assert_error_at, insert_after, line_of, load_edited, message, replace_in_entry, replace_line,
+};
 
 #[test]
 fn the_case_study_loads() {
@@ -263,23 +228,6 @@ fn amplitude_range_of_an_actuator_names_the_entry_and_the_unit() {
     );
 }
 
-/// Inserts `lines` after the line `header` of the case study.
-fn insert_after<'a>(header: &'a str, lines: &'a str) -> impl Fn(&str) -> String + 'a {
-    move |text: &str| {
-        let mut out = Vec::new();
-        let mut found = false;
-        for l in text.lines() {
-            out.push(l.to_string());
-            if !found && l.trim_start().starts_with(header) {
-                found = true;
-                out.push(lines.to_string());
-            }
-        }
-        assert!(found, "no line starting with {header}");
-        out.join("\n")
-    }
-}
-
 #[test]
 fn background_with_an_unknown_band_is_refused_at_its_key() {
     let edit = insert_after(
@@ -351,50 +299,6 @@ fn pass_by_shorter_than_the_vehicle_is_refused() {
     let msg = message(&err);
     assert!(msg.contains("listener.span"), "{msg}");
     assert!(msg.contains("vehicle_length"), "{msg}");
-}
-
-/// Replaces the first line starting with `key_prefix` after the `entry`-th (0-based)
-/// `[[actuators.entry]]` header.
-fn replace_in_entry<'a>(
-    entry: usize,
-    key_prefix: &'a str,
-    new_line: &'a str,
-) -> impl Fn(&str) -> String + 'a {
-    move |text: &str| {
-        let mut headers = 0;
-        let mut done = false;
-        let out: Vec<String> = text
-            .lines()
-            .map(|l| {
-                if l.starts_with("[[actuators.entry]]") {
-                    headers += 1;
-                }
-                if !done && headers == entry + 1 && l.trim_start().starts_with(key_prefix) {
-                    done = true;
-                    new_line.to_string()
-                } else {
-                    l.to_string()
-                }
-            })
-            .collect();
-        assert!(done, "no {key_prefix} in entry {entry}");
-        out.join("\n")
-    }
-}
-
-/// Loads an edited case study and checks the error's field, its line (that of `needle`,
-/// the edited line) and a part of its message.
-fn assert_error_at(edit: impl Fn(&str) -> String, needle: &str, field: &str, says: &str) {
-    let text = edit(CASE_STUDY_TOML);
-    let line = line_of(&text, needle);
-    let err = load_edited(edit).expect_err(field);
-    let msg = message(&err);
-    assert_eq!(err.field(), Some(field), "{msg}");
-    assert!(
-        msg.starts_with(&format!("edited.toml:{line}:")),
-        "line {line}: {msg}"
-    );
-    assert!(msg.contains(says), "{says}: {msg}");
 }
 
 #[test]
@@ -610,6 +514,24 @@ fn bytes_that_are_not_utf8_are_located_and_exit_2() {
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("not UTF-8 text"), "{stderr}");
+    // A data file: located in it, about the key that names it.
+    std::fs::write(
+        dir.path().join("latin1.csv"),
+        b"frequency_hz,vertical_re\n10.0,1\xe9\n",
+    )
+    .expect("write csv");
+    let text = CASE_STUDY_TOML.replace("[track]", "[track]\nreceptance_file = \"latin1.csv\"");
+    let loaded = LoadedProblem::from_source(
+        SourceText::new("edited.toml", text),
+        dir.path().to_path_buf(),
+    )
+    .expect("the problem itself is valid");
+    let err = dither_opt::problem::receptance_file::load(&loaded).unwrap_err();
+    let msg = message(&err);
+    assert!(
+        msg.contains("latin1.csv:2:7: track.receptance_file: not UTF-8 text"),
+        "{msg}"
+    );
 }
 
 #[test]
