@@ -241,7 +241,7 @@ fn problems_too_large_for_the_machine_are_refused_at_the_key_that_makes_them_lar
             edited(
                 "angles = { count = 4, first_deg = 0.0 }  # deg from the contact, direction of \
                  rotation\npolarities = [1.0, -1.0, 1.0, -1.0]",
-                "angles = { count = 4000000000, first_deg = 0.0 }",
+                "angles = { count = 100, first_deg = 0.0 }",
             ),
             "actuators.entry[1].angles",
             "patches_per_set",

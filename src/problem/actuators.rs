@@ -87,6 +87,7 @@ pub struct PatchSetInput {
     #[serde(default)]
     pub polarities: Option<Vec<f64>>,
     /// Allowed voltage range [min, max], V (the amplifier's or the supplier's range).
+    #[serde(deserialize_with = "super::pair::exact")]
     pub voltage_range: [f64; 2],
     /// DC bias of the drive, V (Eq 18 extended). Default: the middle of `voltage_range`.
     #[serde(default)]
@@ -98,9 +99,16 @@ pub struct PatchSetInput {
     pub material: PatchMaterialInput,
 }
 
+/// Largest number of evenly spaced patches of a set (one a degree).
+pub const MAX_PATCHES: u32 = 360;
+
 /// Angular positions of the patches of a set.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(untagged)]
+#[serde(
+    untagged,
+    expecting = "expected a list of angles in degrees ([0.0, 90.0]) or an even spacing \
+                 ({ count = 4, first_deg = 0.0 }, count at most 360)"
+)]
 pub enum PatchAngles {
     /// An explicit list, degrees (`angles = [0.0, 90.0]`).
     List(Vec<f64>),
@@ -113,7 +121,8 @@ pub enum PatchAngles {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EvenAngles {
-    /// Number of patches.
+    /// Number of patches, at most [`MAX_PATCHES`].
+    #[serde(deserialize_with = "super::bounded::at_most::<_, MAX_PATCHES>")]
     pub count: u32,
     /// Angle of the first patch from the contact, degrees. Default 0.
     #[serde(default)]
@@ -199,6 +208,7 @@ pub struct StackSetInput {
     /// Largest allowed elongation (length change) of the stack, m (Table 7: 3 mm).
     pub max_elongation: f64,
     /// Allowed voltage range [min, max], V (Table 7: 0-100 V).
+    #[serde(deserialize_with = "super::pair::exact")]
     pub voltage_range: [f64; 2],
     /// DC bias of the drive, V. Default: the middle of `voltage_range` (50 V for 0-100 V).
     #[serde(default)]
@@ -372,7 +382,11 @@ pub enum DriveInput {
         /// Range [min, max] of the relative band width searched: the band width becomes a
         /// design variable beside V0 and f0 (`relative_bandwidth` is then only the start's
         /// seed value). Default: none, the band width fixed.
-        #[serde(default, skip_serializing_if = "Option::is_none")]
+        #[serde(
+            default,
+            skip_serializing_if = "Option::is_none",
+            deserialize_with = "super::pair::optional"
+        )]
         bandwidth_range: Option<[f64; 2]>,
         /// Number of tones. Default 32.
         #[serde(default = "default_components")]

@@ -46,7 +46,8 @@ pub struct LimitsInput {
     /// plus the near bays. Default 600 m.
     #[serde(default = "default_rail_length")]
     pub rail_fe_length: f64,
-    /// Most patches in one wheel patch set. Default 64.
+    /// Most patches in one wheel patch set. Default 64 (an evenly spaced set is read with at
+    /// most 360 whatever this limit says).
     #[serde(default = "default_patches")]
     pub patches_per_set: u32,
     /// Most stacks in one rail stack row. Default 500.
@@ -275,17 +276,7 @@ pub(super) fn validate_demands(problem: &super::Problem, v: &mut Validator) {
     }
 }
 
-/// A number as an engineer writes it, to 4 significant digits: plain between 1e-3 and 1e6,
-/// else with an exponent.
+/// An estimate to 4 significant digits, written as every message writes numbers.
 fn short(x: f64) -> String {
-    if !x.is_finite() || x == 0.0 {
-        return format!("{x}");
-    }
-    let scale = 10f64.powi(3 - x.abs().log10().floor() as i32);
-    let rounded = (x * scale).round() / scale;
-    if (1e-3..1e6).contains(&x.abs()) {
-        format!("{rounded}")
-    } else {
-        format!("{rounded:e}")
-    }
+    super::fmt_number(format!("{x:.3e}").parse().unwrap_or(x))
 }

@@ -5,11 +5,17 @@
 //! `[operating]` (speed, normal force, creepage), `[wheel]`, `[track]`, `[contact]`,
 //! `[actuators]`, `[radiation]`, `[simulation]`, and the design problem: `[design]`,
 //! `[objectives]`, `[constraints]`, `[optimiser]`. Unknown keys are errors. Quantities are
-//! SI unless the key says otherwise (`speed_kmh`, `band_hz`).
+//! SI unless the key says otherwise (`speed_kmh`, `band_hz`); a range `[min, max]` is exactly
+//! two numbers. A parse error names the key (`actuators.entry[1].length`), its line and
+//! column, its unit, and for a misspelt key the nearest allowed one.
 
+mod bounded;
 mod data_files;
 mod error;
+mod locate;
+mod pair;
 mod source;
+mod units;
 mod validate;
 
 pub mod actuators;
@@ -34,8 +40,10 @@ use sha2::{Digest, Sha256};
 
 pub use data_files::{no_mode_in_band, DataFiles};
 pub use error::{Location, ProblemError};
+pub use pair::Pair;
 pub use source::{SourceText, SpanMap};
-pub use validate::{Validator, Violation};
+pub use units::unit_of;
+pub use validate::{elide, elide_echoes, fmt_number, Found, Validator, Violation, ECHO_CHARS};
 
 /// The built-in case study (paper Sec 5), compiled in so that `dither-opt run` without a file
 /// runs it.
@@ -43,6 +51,9 @@ pub const CASE_STUDY_TOML: &str = include_str!("../../problems/paper-r220-freigh
 
 /// The name under which the built-in case study is reported.
 pub const CASE_STUDY_NAME: &str = "<built-in problems/paper-r220-freight.toml>";
+
+/// Longest problem name, characters: the name becomes a directory and heads every report.
+pub const MAX_NAME_CHARS: usize = 200;
 
 /// A whole problem file, as written (defaults filled in by serde).
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -101,6 +112,12 @@ impl Problem {
         let mut v = Validator::default();
         if self.name.trim().is_empty() {
             v.fail("name", "a non-empty problem name", "\"\"");
+        } else if self.name.chars().count() > MAX_NAME_CHARS {
+            v.fail(
+                "name",
+                format!("a problem name of at most {MAX_NAME_CHARS} characters"),
+                format!("{} characters", self.name.chars().count()),
+            );
         }
         v.section("operating", |v| self.operating.validate(v));
         v.section("wheel", |v| self.wheel.validate(v));
@@ -137,7 +154,7 @@ impl Problem {
                         simulation::SAMPLES_PER_PERIOD,
                         self.highest_frequency()
                     ),
-                    format!("{fs} Hz"),
+                    format!("{} Hz", fmt_number(fs)),
                 )
             });
         }
@@ -260,18 +277,8 @@ impl LoadedProblem {
     /// Parses and checks a text; data files are resolved against `base_dir`.
     pub fn from_source(source: SourceText, base_dir: PathBuf) -> Result<Self, ProblemError> {
         let spans = SpanMap::build(&source.text);
-        let problem: Problem = toml::from_str(&source.text).map_err(|err| {
-            let offset = err.span().map(|s| s.start);
-            let field = offset
-                .and_then(|o| spans.path_at(o))
-                .unwrap_or("(top level)")
-                .to_string();
-            ProblemError::Syntax {
-                location: source.location(offset),
-                field,
-                message: plain_message(err.message()),
-            }
-        })?;
+        let problem: Problem = toml::from_str(&source.text)
+            .map_err(|err| locate::syntax_error(&source, &spans, &err))?;
         let loaded = Self {
             hash: sha256_hex(source.text.as_bytes()),
             problem,
@@ -287,9 +294,10 @@ impl LoadedProblem {
 
     /// Turns a violation into an error located in this problem's file.
     pub fn invalid(&self, violation: Violation) -> ProblemError {
-        let offset = self.spans.span(&violation.field).map(|s| s.start);
+        // A key absent with every table above it is reported at the top of the file.
+        let offset = self.spans.span(&violation.field).map_or(0, |s| s.start);
         ProblemError::Invalid {
-            location: self.source.location(offset),
+            location: self.source.location(Some(offset)),
             field: violation.field,
             expected: violation.expected,
             found: violation.found,
@@ -303,6 +311,16 @@ impl LoadedProblem {
         SourceText::read(&path).map_err(|err| {
             let offset = self.spans.span(field).map(|s| s.start);
             let reason = match err {
+                // Text that is not UTF-8: located in the data file, about the key naming it.
+                ProblemError::Syntax {
+                    location, message, ..
+                } => {
+                    return ProblemError::Syntax {
+                        location,
+                        field: field.to_string(),
+                        message,
+                    }
+                }
                 ProblemError::Io { source, .. } => source.to_string(),
                 other => other.to_string(),
             };
@@ -314,16 +332,6 @@ impl LoadedProblem {
             }
         })
     }
-}
-
-/// Rewrites serde's Rust type names into what an engineer expects.
-fn plain_message(message: &str) -> String {
-    message
-        .trim()
-        .replace("expected f64", "expected a number (float)")
-        .replace("expected u64", "expected a whole number")
-        .replace("expected usize", "expected a whole number")
-        .replace("expected u32", "expected a whole number")
 }
 
 /// SHA-256 of bytes as lower-case hex.
