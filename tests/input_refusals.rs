@@ -319,6 +319,18 @@ fn physically_absurd_values_are_refused_at_their_key() {
                 .to_string(),
             "actuators.entry",
         ),
+        // Every design is simulated once per passing position: the count is bounded.
+        (
+            edited(
+                "distance_from_contact = 0.0",
+                "passing_positions = 100000\ndistance_from_contact = 0.0",
+            ),
+            "actuators.entry[0].passing_positions",
+        ),
+        (
+            edited("components = 32", "components = 1000000"),
+            "actuators.entry[3].drive.components",
+        ),
     ];
     for (text, field) in cases {
         let err = refused(&text);

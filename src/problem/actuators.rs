@@ -500,8 +500,9 @@ fn validate_drive(v: &mut Validator, drive: &DriveInput) {
                     relative_bandwidth,
                 );
             }
-            if *components == 0 {
-                v.fail("components", "at least one tone", components);
+            // Each tone is evaluated at every integrator step: the count sets the run's cost.
+            if !(1..=1024).contains(components) {
+                v.fail("components", "1 to 1024 tones", components);
             }
         });
     }
@@ -610,10 +611,11 @@ impl StackSetInput {
             );
         }
         v.finite("distance_from_contact", self.distance_from_contact, "m");
-        if self.passing_positions == 0 {
+        // Every design is simulated once per position.
+        if !(1..=64).contains(&self.passing_positions) {
             v.fail(
                 "passing_positions",
-                "at least one position",
+                "1 to 64 positions",
                 self.passing_positions,
             );
         }
