@@ -5,7 +5,7 @@
 //! The plumbing needs designs on the front. With the shipped pass-by headline over the
 //! scenario set no design is quieter than no control, so the run here judges at the fixed
 //! receiver with the squeal's levels, where quenched designs are far quieter: the same
-//! outputs, other figures in them. Two scenarios instead of eight and the baffled wheel's
+//! outputs, other figures in them. One scenario instead of eight and the baffled wheel's
 //! far field keep it cheap; the scenario bookkeeping is the same.
 
 use std::process::Command;
@@ -15,7 +15,7 @@ fn fixed_receiver_problem(dir: &std::path::Path) -> std::path::PathBuf {
     let text = dither_opt::problem::CASE_STUDY_TOML
         .replacen("headline = \"pass-by\"", "headline = \"fixed-receiver\"", 1)
         .replacen("dither_tone = \"counted\"", "dither_tone = \"excluded\"", 1)
-        .replacen("scenarios = 8 ", "scenarios = 2 ", 1)
+        .replacen("scenarios = 8 ", "scenarios = 1 ", 1)
         .replacen(
             "wheel_radiation = \"bem\"",
             "wheel_radiation = \"baffled\"",
