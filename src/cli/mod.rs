@@ -9,13 +9,21 @@ use clap::{Parser, Subcommand};
 
 use dither_opt::problem::{LoadedProblem, ProblemError};
 
-/// `println!` for a command's output: a closed pipe (`dither-opt modes | head`) ends the output
-/// quietly instead of panicking, as for any Unix filter.
+/// `println!` for a command's output, through [`emit`].
 macro_rules! say {
     ($($arg:tt)*) => {{
-        use std::io::Write as _;
-        let _ = writeln!(std::io::stdout().lock(), $($arg)*);
+        use std::fmt::Write as _;
+        let mut line = String::new();
+        let _ = writeln!(line, $($arg)*);
+        $crate::cli::emit(&line);
     }};
+}
+
+/// Writes a command's output to stdout: a closed pipe (`dither-opt modes | head`) ends the
+/// output quietly instead of panicking, as for any Unix filter.
+pub(crate) fn emit(text: &str) {
+    use std::io::Write as _;
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
 }
 
 mod check;

@@ -1,7 +1,6 @@
 //! `dither-opt track`: the track receptance (FE and fitted), its features and the fit.
 
 use std::fmt::Write as _;
-use std::io::Write;
 use std::path::PathBuf;
 
 use dither_opt::problem::receptance_file;
@@ -55,9 +54,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             "vertical_terms": model.vertical.terms,
             "lateral_terms": model.lateral.terms,
         });
-        let text = serde_json::to_string_pretty(&value).map_err(failure)?;
-        emit(&format!("{text}\n"));
-        return Ok(());
+        return super::print_json(&value);
     }
     let mut out = String::new();
     let _ = writeln!(
@@ -146,13 +143,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
         .map_err(failure)?;
     }
-    emit(&out);
+    super::emit(&out);
     Ok(())
-}
-
-/// Writes to stdout; a closed pipe (`| head`) is not an error.
-fn emit(text: &str) {
-    let _ = std::io::stdout().lock().write_all(text.as_bytes());
 }
 
 fn write_csv(

@@ -138,8 +138,8 @@ impl PatchAngles {
         }
     }
 
-    /// Whether every angle is finite (checked without listing them: a count is bounded by
-    /// `[limits]` only after the sections are checked).
+    /// Whether every angle is finite, checked without listing them (the count is held to
+    /// `[limits] patches_per_set` only after the sections are checked).
     fn all_finite(&self) -> bool {
         match self {
             PatchAngles::List(list) => list.iter().all(|a| a.is_finite()),

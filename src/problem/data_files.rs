@@ -2,6 +2,8 @@
 //! and checked together, so that `check` refuses every file a run would refuse, with the
 //! same message, before any component is built.
 
+use std::path::Path;
+
 use super::modal_file::{self, ModalTable};
 use super::receptance_file::{self, ImportedReceptance};
 use super::{LoadedProblem, ProblemError, Violation};
@@ -26,13 +28,13 @@ impl LoadedProblem {
     #[allow(clippy::result_large_err)]
     pub fn data_files(&self) -> Result<DataFiles, ProblemError> {
         let modal_text = modal_file::read_modal_text(self)?;
-        let modal = match &modal_text {
-            Some(text) => {
+        let modal = match (&modal_text, &self.problem.wheel.modal_file) {
+            (Some(text), Some(path)) => {
                 let table = modal_file::parse(text).map_err(|e| e.locate(self))?;
-                self.check_modal_table(&table)?;
+                self.check_modal_table(&table, path)?;
                 Some(table)
             }
-            None => None,
+            _ => None,
         };
         let receptance = receptance_file::load(self)?;
         Ok(DataFiles {
@@ -43,22 +45,14 @@ impl LoadedProblem {
     }
 
     #[allow(clippy::result_large_err)]
-    fn check_modal_table(&self, table: &ModalTable) -> Result<(), ProblemError> {
+    fn check_modal_table(&self, table: &ModalTable, path: &Path) -> Result<(), ProblemError> {
         if table.face_radii.is_empty() {
             return Err(self.invalid(Violation {
                 field: "wheel.modal_file".into(),
                 expected: "a modal file with its face block (radius_m, mode_1, ...): the \
                            wheel's sound radiation is computed from the face-normal motion"
                     .into(),
-                found: format!(
-                    "{}: a mode block only",
-                    self.problem
-                        .wheel
-                        .modal_file
-                        .as_deref()
-                        .unwrap_or(std::path::Path::new("?"))
-                        .display()
-                ),
+                found: format!("{}: a mode block only", path.display()),
             }));
         }
         let lowest = self.problem.wheel.lowest_nodal_diameters;
