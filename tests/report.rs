@@ -15,7 +15,7 @@ use dither_opt::report::{
 
 // Synthetic data, kept beside this file (not a test crate of its own).
 #[path = "report/fixtures.rs"]
-mod fixtures;
+pub mod fixtures;
 
 use fixtures::{full_data, sine, KNEE};
 
@@ -198,10 +198,18 @@ fn report_is_self_contained_names_designs_and_round_trips() {
     assert!(html.contains("is near the stack elongation limit"));
     // The provenance says what stopped the search.
     assert!(md.contains("| search stopped by | convergence: the hypervolume changed"));
-    // Every figure the Markdown references exists beside it.
+    // Every figure the Markdown references exists beside it, every contents link has its heading.
     for part in md.split("](").skip(1) {
-        let file = &part[..part.find(')').expect("link end")];
-        assert!(dir.join(file).is_file(), "md references missing {file}");
+        let target = &part[..part.find(')').expect("link end")];
+        // The contents links point at headings, which the HTML anchors alike.
+        if let Some(anchor) = target.strip_prefix('#') {
+            assert!(
+                html.contains(&format!("id=\"{anchor}\"")),
+                "contents link to no heading: {target}"
+            );
+        } else {
+            assert!(dir.join(target).is_file(), "md references missing {target}");
+        }
     }
 
     // The evaluated designs as CSV: a header and one row per point.

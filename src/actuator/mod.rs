@@ -152,6 +152,24 @@ impl Actuator {
         }
     }
 
+    /// The kind of hardware, as the report names it: `rail stacks` or `wheel patches`.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Actuator::WheelPatches(_) => "wheel patches",
+            Actuator::RailStack(_) => "rail stacks",
+        }
+    }
+
+    /// The drive's signal form, as the report names it: `fixed sine` (Eq 18), `tracking
+    /// sine` or `band-limited random`.
+    pub fn drive_kind_name(&self) -> &'static str {
+        match self.drive_input() {
+            DriveInput::Sine => "fixed sine",
+            DriveInput::TrackingSine { .. } => "tracking sine",
+            DriveInput::Random { .. } => "band-limited random",
+        }
+    }
+
     /// Whether the entry's drive follows the wheel's frequencies (a tracking sine).
     pub fn tracks_wheel(&self) -> bool {
         matches!(self.drive_input(), DriveInput::TrackingSine { .. })

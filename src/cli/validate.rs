@@ -55,6 +55,43 @@ pub struct KnownOptima {
     pub wheel_2_0_hz: Option<f64>,
     /// The designs and their figures.
     pub designs: Vec<KnownDesign>,
+    /// The search's convergence as the run of the same problem in the output dir recorded
+    /// it (its `report-data.json`), where there is one.
+    #[serde(default)]
+    pub search: Option<KnownSearch>,
+}
+
+/// The end of a search: its hypervolume against the whole reference point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KnownSearch {
+    /// The run's seed.
+    pub seed: u64,
+    /// Evaluations done.
+    pub evaluations: u64,
+    /// Hypervolume of the search's feasible front (before no control's dominance is
+    /// applied), in `unit`.
+    pub hypervolume: f64,
+    /// The reference point, one value per objective.
+    pub reference_point: Vec<f64>,
+    /// The objectives with their units.
+    pub objectives: Vec<String>,
+    /// Unit of the hypervolume.
+    pub unit: String,
+}
+
+/// The search record of the run in `dir`, if its problem file is the one validated.
+fn search_record(dir: &std::path::Path, problem_sha256: &str) -> Option<KnownSearch> {
+    let data = dither_opt::report::read_report_data(dir).ok()?;
+    let run = &data.provenance.as_ref()?.run;
+    let c = data.convergence.as_ref()?;
+    (run.problem_sha256 == problem_sha256).then(|| KnownSearch {
+        seed: run.seed,
+        evaluations: c.evaluations.last().copied().unwrap_or(0),
+        hypervolume: c.hypervolume.last().copied().unwrap_or(0.0),
+        reference_point: c.reference_point.clone(),
+        objectives: c.objectives.clone(),
+        unit: c.unit.clone(),
+    })
 }
 
 /// Table 7's "maximum elongation 3 mm", read as the free stroke at the top of 0-100 V, m.
@@ -493,11 +530,16 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 l_paeq_tp_db: o.listener.as_ref().map(|l| l.passby.l_paeq_tp_db),
             })
             .collect(),
+        search: None,
     };
     let dir = args
         .out
         .clone()
         .unwrap_or_else(|| default_output_dir(&loaded.problem.name));
+    let known = KnownOptima {
+        search: search_record(&dir, &loaded.hash),
+        ..known
+    };
     let mut out = OutputDir::create(&dir).map_err(failure)?;
     out.write("validation.md", markdown(&data).as_bytes())
         .map_err(failure)?;

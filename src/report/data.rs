@@ -11,6 +11,7 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use super::decision::{Decision, HardwareFigures};
 use super::output::RunRecord;
 
 /// Everything a report shows. Build it field by field; `Default` gives an empty report.
@@ -32,6 +33,13 @@ pub struct ReportData {
     pub designs: Vec<DesignSummary>,
     /// Which design is recommended for which purpose (names refer to `designs`).
     pub recommended: Vec<Recommendation>,
+    /// The answer of the run for the first screen: the design to build (or none), the
+    /// runner-up of the other kind of actuator.
+    #[serde(default)]
+    pub decision: Option<Decision>,
+    /// What the model leaves out or fixes by choice, in the words of the first screen.
+    #[serde(default)]
+    pub limitations: Vec<String>,
     /// Every evaluated design as a point of the objective plane (front and dominated ones).
     pub pareto: Vec<ParetoPoint>,
     /// SPL spectra: the baseline (label `baseline`) and selected designs.
@@ -222,6 +230,9 @@ pub struct DesignSummary {
     /// passing position's figures.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub row: Option<crate::actuator::row::RowFigures>,
+    /// What the design asks of its hardware and amplifier, against the limits.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hardware: Option<HardwareFigures>,
 }
 
 /// The purpose a design is recommended for.
@@ -380,10 +391,16 @@ mod levels_or_null {
 pub struct Convergence {
     /// Evaluations done (increasing).
     pub evaluations: Vec<u64>,
-    /// Hypervolume of the feasible front against `reference_point` (dB²).
+    /// Hypervolume of the feasible front against `reference_point`, in `unit`.
     pub hypervolume: Vec<f64>,
-    /// Reference point (peak, total) in dB.
-    pub reference_point: (f64, f64),
+    /// The whole reference point, one value per objective, in the objectives' units.
+    pub reference_point: Vec<f64>,
+    /// The objectives with their units, e.g. `pass-by L_pAFmax (dB)`, in order.
+    #[serde(default)]
+    pub objectives: Vec<String>,
+    /// Unit of the hypervolume: the product of the objectives' units, e.g. `dB² VA`.
+    #[serde(default)]
+    pub unit: String,
 }
 
 /// A one-at-a-time sensitivity table for one objective.
@@ -472,7 +489,7 @@ pub struct Provenance {
     pub stop_reason: Option<String>,
 }
 
-/// Kind of warning, for grouping.
+/// Kind of warning, for grouping; each has a [`Severity`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum WarningKind {
@@ -480,10 +497,75 @@ pub enum WarningKind {
     Calibrated,
     /// A table was evaluated outside its range.
     Extrapolated,
-    /// A design is close to (or beyond) a limit.
+    /// A design is close to a limit.
     NearLimit,
-    /// Anything else.
+    /// A design is beyond a limit.
+    LimitViolated,
+    /// A recommendation changes within an input's plausible range (the sensitivity study).
+    Flip,
+    /// A recommended design is not quieter than no control.
+    NoGain,
+    /// Input data that contradict each other (a datasheet figure the device cannot reach).
+    InputData,
+    /// The run was cut short: the report holds the completed phases only.
+    Interrupted,
+    /// A choice of the model stated for the reader (modes left out, ...).
     Other,
+}
+
+/// How much a warning matters to the decision.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Severity {
+    /// A figure of the answer is wrong or incomplete as it stands: a limit violated, a run
+    /// cut short.
+    Serious,
+    /// The answer may not hold: near a limit, a recommendation that flips, a table
+    /// extrapolated, contradictory data, a design that gains nothing.
+    Caution,
+    /// A stated choice or calibration, for the reader to know.
+    Note,
+}
+
+impl Severity {
+    /// The word the report prints.
+    pub fn word(self) -> &'static str {
+        match self {
+            Severity::Serious => "serious",
+            Severity::Caution => "caution",
+            Severity::Note => "note",
+        }
+    }
+}
+
+impl WarningKind {
+    /// The severity of a warning of this kind.
+    pub fn severity(self) -> Severity {
+        match self {
+            WarningKind::LimitViolated | WarningKind::Interrupted => Severity::Serious,
+            WarningKind::NearLimit
+            | WarningKind::Flip
+            | WarningKind::Extrapolated
+            | WarningKind::NoGain
+            | WarningKind::InputData => Severity::Caution,
+            WarningKind::Calibrated | WarningKind::Other => Severity::Note,
+        }
+    }
+
+    /// The kind as the report prints it.
+    pub fn word(self) -> &'static str {
+        match self {
+            WarningKind::Calibrated => "calibrated",
+            WarningKind::Extrapolated => "extrapolated",
+            WarningKind::NearLimit => "near a limit",
+            WarningKind::LimitViolated => "limit violated",
+            WarningKind::Flip => "recommendation flips",
+            WarningKind::NoGain => "no gain",
+            WarningKind::InputData => "input data",
+            WarningKind::Interrupted => "run cut short",
+            WarningKind::Other => "model",
+        }
+    }
 }
 
 /// A warning shown in the report.

@@ -3,13 +3,11 @@
 //! the two reports always say the same thing. Text here is plain (unescaped): each renderer
 //! escapes it for its format.
 
-use super::data::{ReportData, Warning, WarningKind};
+use super::data::{ReportData, Warning};
 use super::design_blocks::{design_blocks, robust_blocks};
 use super::plots::Figure;
 
-/// Designs whose relative margin to a limit is below this fraction are flagged "near a limit"
-/// (a violated limit is flagged whatever its scale).
-pub const NEAR_LIMIT_FRACTION: f64 = 0.10;
+pub use super::warnings::NEAR_LIMIT_FRACTION;
 
 /// Unstable eigenvalues listed in the report (the fastest-growing ones).
 pub const SHOWN_EIGENVALUES: usize = 15;
@@ -42,6 +40,24 @@ pub enum Block {
     },
     /// A bulleted list.
     List(Vec<String>),
+    /// The run's answer, set apart from the text around it (the first screen).
+    Answer(String),
+    /// Links to the report's sections, by their heading text (see [`anchor`]).
+    Contents(Vec<String>),
+}
+
+/// The anchor of a heading: lower case, runs of anything but letters and digits turned into
+/// one `-` (as GitHub's Markdown anchors, for the headings this report uses).
+pub fn anchor(heading: &str) -> String {
+    let mut out = String::new();
+    for c in heading.chars().flat_map(char::to_lowercase) {
+        if c.is_alphanumeric() {
+            out.push(c);
+        } else if !out.ends_with('-') && !out.is_empty() {
+            out.push('-');
+        }
+    }
+    out.trim_end_matches('-').to_string()
 }
 
 /// A report: title and blocks.
@@ -111,39 +127,7 @@ pub fn variables_text(vars: &[super::data::Quantity]) -> String {
         .join(", ")
 }
 
-/// The run's warnings, the sensitivity study's flags, and one per design margin below
-/// [`NEAR_LIMIT_FRACTION`].
-pub fn all_warnings(data: &ReportData) -> Vec<Warning> {
-    let mut out = data.warnings.clone();
-    // A recommendation that flips within a plausible input range must be seen.
-    if let Some(s) = &data.sensitivity_study {
-        out.extend(s.study.flags().into_iter().map(|message| Warning {
-            kind: WarningKind::Other,
-            message: format!("sensitivity: {message}"),
-        }));
-    }
-    for d in &data.designs {
-        for m in &d.margins {
-            let violated = m.margin() < 0.0;
-            let near = m.relative_margin().is_some_and(|r| r < NEAR_LIMIT_FRACTION);
-            if violated || near {
-                let what = if violated { "violates" } else { "is near" };
-                out.push(Warning {
-                    kind: WarningKind::NearLimit,
-                    message: format!(
-                        "design {} {what} the {} limit: {} against {} (margin {})",
-                        d.name,
-                        m.limit,
-                        with_unit(m.value, &m.unit),
-                        with_unit(m.limit_value, &m.unit),
-                        margin_text(m)
-                    ),
-                });
-            }
-        }
-    }
-    out
-}
+pub use super::warnings::all_warnings;
 
 fn figure_block(figures: &[Figure], name: &str) -> Option<Block> {
     figures
@@ -160,6 +144,14 @@ pub(super) fn h(level: u8, text: &str) -> Block {
         level,
         text: text.to_string(),
     }
+}
+
+/// `text` with its first letter in upper case.
+pub(super) fn capitalised(text: &str) -> String {
+    let mut c = text.chars();
+    c.next()
+        .map(|f| f.to_uppercase().collect::<String>() + c.as_str())
+        .unwrap_or_default()
 }
 
 pub(super) fn p(text: impl Into<String>) -> Block {
@@ -324,6 +316,22 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
     for (role, d) in recommended {
         b.push(h(3, &format!("{}: {}", role.title(), d.name)));
         design_blocks(data, d, &mut b);
+    }
+    if let Some(decision) = &data.decision {
+        let others = decision
+            .runner_up
+            .iter()
+            .map(|n| ("runner-up of the other actuator", n));
+        let candidates = decision.candidates.iter().map(|n| ("best of its kind", n));
+        for (what, name) in others.chain(candidates) {
+            if data.recommended.iter().any(|r| &r.design == name) {
+                continue;
+            }
+            if let Some(d) = data.design(name) {
+                b.push(h(3, &format!("{what}: {}", d.name)));
+                design_blocks(data, d, &mut b);
+            }
+        }
     }
     for name in ["spectra", "time-histories", "elongation"] {
         if let Some(f) = figure_block(figures, name) {
@@ -551,24 +559,7 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
     }
 
     b.push(h(2, "Warnings"));
-    if warnings.is_empty() {
-        b.push(p("None."));
-    } else {
-        b.push(Block::List(
-            warnings
-                .iter()
-                .map(|w| {
-                    let kind = match w.kind {
-                        WarningKind::Calibrated => "calibrated",
-                        WarningKind::Extrapolated => "extrapolated",
-                        WarningKind::NearLimit => "near a limit",
-                        WarningKind::Other => "note",
-                    };
-                    format!("[{kind}] {}", w.message)
-                })
-                .collect(),
-        ));
-    }
+    b.extend(super::warnings::blocks(warnings));
 
     // Figures not placed above are appended so nothing rendered is lost.
     let placed: Vec<String> = b
@@ -586,6 +577,17 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
             });
         }
     }
+
+    let sections: Vec<String> = b
+        .iter()
+        .filter_map(|x| match x {
+            Block::Heading { level: 2, text } => Some(text.clone()),
+            _ => None,
+        })
+        .collect();
+    let mut blocks = super::first_screen::blocks(data, warnings, &sections);
+    blocks.append(&mut b);
+    let b = blocks;
 
     let name = if data.problem_name.is_empty() {
         "unnamed problem"

@@ -8,8 +8,9 @@ use crate::sim::stability::StabilityReport;
 use crate::sim::SimOutput;
 
 use super::data::{
-    BandLevel, Convergence, DesignSummary, Eigenvalue, LimitKind, LimitMargin, ModeId, ParetoPoint,
-    PressureSignal, Quantity, QuenchRank, SpectrumSeries, SquealPrediction, TimeHistory,
+    BandLevel, Convergence, DesignSummary, Eigenvalue, HardwareFigures, LimitKind, LimitMargin,
+    ModeId, ParetoPoint, PressureSignal, Quantity, QuenchRank, SpectrumSeries, SquealPrediction,
+    TimeHistory,
 };
 
 /// Largest number of points of a stored spectrum or time history.
@@ -142,7 +143,7 @@ pub fn squeal_prediction(
 }
 
 /// A design's summary with its margins to every limit.
-pub fn design_summary(_model: &Model, name: &str, o: &DesignOutcome) -> DesignSummary {
+pub fn design_summary(model: &Model, name: &str, o: &DesignOutcome) -> DesignSummary {
     let (peak, total) = o.headline.map_or((f64::NAN, f64::NAN), |h| (h[0], h[1]));
     let margins = o
         .limits
@@ -177,7 +178,33 @@ pub fn design_summary(_model: &Model, name: &str, o: &DesignOutcome) -> DesignSu
         robust: None,
         dither_tone: o.metrics.as_ref().and_then(|m| m.dither_tone),
         row: o.row.clone(),
+        hardware: hardware_figures(model, o),
     }
+}
+
+/// The hardware figures of a design with an actuator (none for no control).
+fn hardware_figures(model: &Model, o: &DesignOutcome) -> Option<HardwareFigures> {
+    let entry = model.actuators.get(o.design.actuator?)?;
+    let l = o.limits.as_ref()?;
+    let stack = match &entry.actuator {
+        crate::actuator::Actuator::RailStack(s) => Some(s),
+        crate::actuator::Actuator::WheelPatches(_) => None,
+    };
+    Some(HardwareFigures {
+        actuator_kind: entry.actuator.kind_name().into(),
+        drive_kind: entry.actuator.drive_kind_name().into(),
+        voltage_peak_v: l.voltage_peak,
+        voltage_min_v: l.voltage_min,
+        voltage_range_v: l.voltage_range,
+        peak_current_a: l.peak_current,
+        current_limit_a: stack.and_then(|s| s.max_current),
+        reactive_power_va: l.reactive_power,
+        capacitance_f: l.capacitance,
+        elongation_peak_m: l.elongation_peak,
+        elongation_limit_m: l.elongation_limit,
+        temperature_rise_k: l.temperature_rise,
+        temperature_rise_limit_k: stack.map(|s| s.max_temperature_rise),
+    })
 }
 
 /// A design's summary as the search judged it: with `[robust]`, the peak and total SPL are
@@ -296,8 +323,28 @@ fn tone(e: &Evaluation<DesignOutcome>) -> Option<crate::metrics::DitherToneFigur
 }
 
 /// Hypervolume over evaluations.
-pub fn convergence(result: &RunResult<DesignOutcome>) -> Option<Convergence> {
+pub fn convergence(
+    result: &RunResult<DesignOutcome>,
+    headline_labels: &[String; 2],
+) -> Option<Convergence> {
     let reference = result.reference_point.as_ref()?;
+    // The objectives in the search's order: the two headline levels, then the effort.
+    let named = [
+        (format!("{} (dB)", headline_labels[0]), "dB"),
+        (format!("{} (dB)", headline_labels[1]), "dB"),
+        ("reactive power (VA)".to_string(), "VA"),
+    ];
+    let used = &named[..reference.len().min(named.len())];
+    let levels = used.iter().filter(|(_, u)| *u == "dB").count();
+    let mut unit = match levels {
+        0 => String::new(),
+        1 => "dB".to_string(),
+        2 => "dB²".to_string(),
+        n => format!("dB^{n}"),
+    };
+    if used.iter().any(|(_, u)| *u == "VA") {
+        unit.push_str(" VA");
+    }
     Some(Convergence {
         evaluations: result
             .hypervolume_history
@@ -309,6 +356,8 @@ pub fn convergence(result: &RunResult<DesignOutcome>) -> Option<Convergence> {
             .iter()
             .map(|h| h.hypervolume)
             .collect(),
-        reference_point: (reference[0], reference[1]),
+        reference_point: reference.clone(),
+        objectives: used.iter().map(|(n, _)| n.clone()).collect(),
+        unit: unit.trim().to_string(),
     })
 }

@@ -1,7 +1,7 @@
 //! The self-contained HTML report: one file, CSS inline, every plot inlined as SVG (no
 //! external file, image or link). All text is HTML-escaped.
 
-use super::document::{Block, Document};
+use super::document::{anchor, Block, Document};
 use super::plots::Figure;
 
 /// Escape text for HTML element content and attribute values.
@@ -26,7 +26,9 @@ h1{border-bottom:2px solid #444}h2{border-bottom:1px solid #aaa;margin-top:2em}\
 table{border-collapse:collapse;margin:0.8em 0}th,td{border:1px solid #bbb;padding:3px 8px;\
 text-align:left;vertical-align:top}th{background:#eee}tr:nth-child(even) td{background:#fafafa}\
 figure{margin:1em 0}figure svg{max-width:100%;height:auto}figcaption{font-style:italic;color:#555}\
-li{margin:0.2em 0}";
+li{margin:0.2em 0}\
+.answer{font-size:1.25em;font-weight:bold;background:#f3f6fa;border-left:6px solid #2b5d8a;\
+padding:0.6em 0.9em}nav{margin:1em 0}";
 
 /// Strip an XML declaration, if any, so the SVG can be inlined.
 fn inline_svg(svg: &str) -> &str {
@@ -48,7 +50,11 @@ pub fn render(doc: &Document, figures: &[Figure]) -> String {
         match block {
             Block::Heading { level, text } => {
                 let l = (*level).clamp(1, 4);
-                o.push_str(&format!("<h{l}>{}</h{l}>\n", escape(text)));
+                o.push_str(&format!(
+                    "<h{l} id=\"{}\">{}</h{l}>\n",
+                    escape(&anchor(text)),
+                    escape(text)
+                ));
             }
             Block::Paragraph(text) => o.push_str(&format!("<p>{}</p>\n", escape(text))),
             Block::Table { headers, rows } => {
@@ -76,6 +82,18 @@ pub fn render(doc: &Document, figures: &[Figure]) -> String {
                     "<figcaption>{}</figcaption>\n</figure>\n",
                     escape(title)
                 ));
+            }
+            Block::Answer(text) => {
+                o.push_str(&format!("<p class=\"answer\">{}</p>\n", escape(text)));
+            }
+            Block::Contents(headings) => {
+                o.push_str("<nav><p>Contents: ");
+                let links: Vec<String> = headings
+                    .iter()
+                    .map(|h| format!("<a href=\"#{}\">{}</a>", escape(&anchor(h)), escape(h)))
+                    .collect();
+                o.push_str(&links.join(" · "));
+                o.push_str("</p></nav>\n");
             }
             Block::List(items) => {
                 o.push_str("<ul>\n");

@@ -2,7 +2,7 @@
 //! SVG files written beside it (and a link to the PNG). Text is escaped for Markdown (HTML
 //! special characters, table pipes, emphasis and link characters).
 
-use super::document::{Block, Document};
+use super::document::{anchor, Block, Document};
 
 /// Escape text for Markdown: HTML-escape `& < >`, backslash-escape characters with Markdown
 /// meaning, and turn newlines into spaces (cells and list items are one line).
@@ -56,6 +56,14 @@ pub fn render(doc: &Document) -> String {
                     escape(title),
                     escape(title)
                 ));
+            }
+            Block::Answer(text) => o.push_str(&format!("> **{}**\n\n", escape(text))),
+            Block::Contents(headings) => {
+                let links: Vec<String> = headings
+                    .iter()
+                    .map(|h| format!("[{}](#{})", escape(h), anchor(h)))
+                    .collect();
+                o.push_str(&format!("Contents: {}\n\n", links.join(" · ")));
             }
             Block::List(items) => {
                 for item in items {

@@ -27,8 +27,10 @@ use std::path::{Path, PathBuf};
 pub mod compare;
 pub mod csv;
 pub mod data;
+pub mod decision;
 mod design_blocks;
 pub mod document;
+pub mod first_screen;
 pub mod font;
 pub mod from_run;
 pub mod html;
@@ -41,6 +43,7 @@ mod record;
 pub mod sensitivity;
 pub mod single_file;
 pub mod validation;
+pub mod warnings;
 pub mod wav;
 
 pub use compare::{compare, write_comparison, Comparison};

@@ -76,12 +76,44 @@ pub struct Outcome {
     pub total_spl_db: Option<f64>,
     /// Frequency of the peak at the fixed receiver, Hz.
     pub frequency_hz: Option<f64>,
-    /// Whether the peak stands out as squeal (`radiation.squeal_prominence_db`).
+    /// Whether it squeals: for no control, whether the peak stands out as squeal (the
+    /// detector, `radiation.squeal_prominence_db`); for a design, the quench criterion as
+    /// well: the detector, and the squeal's own peak within that margin of no control's at
+    /// the same input value ([`crate::model::DesignOutcome::squeals_against`]).
     pub squeal: Option<bool>,
     /// Physical and within every actuator limit.
     pub feasible: bool,
     /// How the run ended.
     pub state: String,
+}
+
+/// The outcomes of each input value (chunks of `subjects` outcomes, no control first) with a
+/// design's `squeal` as the quench criterion judges it: the squeal detector, and the squeal's
+/// own peak (the second of each pair) no more than `margin_db` below no control's at the
+/// same input value ([`crate::model::DesignOutcome::squeals_against`]). No control keeps the
+/// detector's verdict.
+fn judged_against_no_control(
+    outcomes: Vec<(Outcome, Option<f64>)>,
+    subjects: usize,
+    margin_db: f64,
+) -> Vec<Outcome> {
+    let mut out = Vec::with_capacity(outcomes.len());
+    for chunk in outcomes.chunks(subjects.max(1)) {
+        let no_control = chunk.first().and_then(|(_, peak)| *peak);
+        for (s, (outcome, own)) in chunk.iter().enumerate() {
+            let mut outcome = outcome.clone();
+            if s > 0 {
+                outcome.squeal = match (outcome.squeal, own, no_control) {
+                    (Some(detected), Some(own), Some(base)) => {
+                        Some(detected && *own > base - margin_db)
+                    }
+                    _ => None,
+                };
+            }
+            out.push(outcome);
+        }
+    }
+    out
 }
 
 impl Outcome {
@@ -283,18 +315,19 @@ pub fn run_interruptible(
     let jobs: Vec<(usize, usize)> = (0..=variants.len())
         .flat_map(|v| (0..n).map(move |s| (v, s)))
         .collect();
-    let outcomes: Vec<Outcome> = jobs
+    let outcomes: Vec<(Outcome, Option<f64>)> = jobs
         .par_iter()
         .map(|&(v, s)| {
             if interrupt.is_requested() {
                 return Err(SensitivityError::Interrupted);
             }
             let m = if v == 0 { model } else { &variants[v - 1] };
-            let outcome = Outcome::of(m, &m.evaluate(&subjects[s].design));
+            let full = m.evaluate(&subjects[s].design);
             on_evaluation();
-            Ok(outcome)
+            Ok((Outcome::of(m, &full), full.squeal_peak_db()))
         })
         .collect::<Result<_, _>>()?;
+    let outcomes = judged_against_no_control(outcomes, n, model.metrics.squeal_prominence_db);
     let mut chunks = outcomes.chunks(n).map(<[Outcome]>::to_vec);
     let nominal = chunks.next().unwrap_or_default();
     let rows: Vec<FactorRow> = factors
@@ -437,5 +470,35 @@ impl SensitivityStudy {
     /// Index of a subject by label.
     pub fn subject(&self, label: &str) -> Option<usize> {
         self.subjects.iter().position(|s| s.label == label)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn outcome(squeal: bool) -> Outcome {
+        Outcome {
+            peak_spl_db: Some(80.0),
+            total_spl_db: Some(79.0),
+            frequency_hz: Some(350.0),
+            squeal: Some(squeal),
+            feasible: true,
+            state: "completed".into(),
+        }
+    }
+
+    #[test]
+    fn a_design_squeals_only_within_the_margin_of_no_control() {
+        // One input value, three subjects: no control (squeal peak 60 dB), a design whose
+        // residual tone is prominent but 45 dB down (quenched), and one 5 dB down (squeals).
+        let outcomes = vec![
+            (outcome(true), Some(60.0)),
+            (outcome(true), Some(15.0)),
+            (outcome(true), Some(55.0)),
+        ];
+        let judged = judged_against_no_control(outcomes, 3, 20.0);
+        let squeal: Vec<Option<bool>> = judged.iter().map(|o| o.squeal).collect();
+        assert_eq!(squeal, [Some(true), Some(false), Some(true)]);
     }
 }

@@ -64,6 +64,7 @@ pub fn design(
         robust: None,
         dither_tone: None,
         row: None,
+        hardware: None,
     }
 }
 
@@ -231,7 +232,9 @@ pub fn full_data() -> ReportData {
         convergence: Some(Convergence {
             evaluations: vec![10, 20, 40, 80],
             hypervolume: vec![10.0, 50.0, 70.0, 72.0],
-            reference_point: (120.0, 122.0),
+            reference_point: vec![120.0, 122.0],
+            objectives: Vec::new(),
+            unit: String::new(),
         }),
         sensitivity: Some(Sensitivity {
             objective: "peak SPL".into(),
@@ -272,6 +275,8 @@ pub fn full_data() -> ReportData {
         sensitivity_study: None,
         quench_margins: Vec::new(),
         quench_ranking: Vec::new(),
+        decision: None,
+        limitations: Vec::new(),
         audio_summary: None,
         provenance: Some(Provenance {
             run,

@@ -7,6 +7,7 @@
 //! one commit. Ctrl-C stops the run at the next safe point of its phase ([`phases`]): the
 //! completed phases are written, and the exit code is 130.
 
+mod choice;
 mod phases;
 mod studies;
 
@@ -20,7 +21,7 @@ use dither_opt::optimise::checkpoint::{self, CheckpointError};
 use dither_opt::optimise::{self, Evaluator, OptimiseError, RunOptions, Settings, StopReason};
 use dither_opt::problem::LoadedProblem;
 use dither_opt::report::data::{
-    ElongationHistory, Provenance, Recommendation, ReportData, Role, Warning, WarningKind,
+    Decision, ElongationHistory, Provenance, Recommendation, ReportData, Warning, WarningKind,
 };
 use dither_opt::report::from_run::{self, Simulated};
 use dither_opt::report::output::{default_output_dir, OutputDir, PhaseState, RunRecord};
@@ -252,40 +253,15 @@ fn execute(
             "{dropped} front designs left out: no control is as good in every objective"
         ));
     }
-    // Recommended designs: knee, lowest peak, lowest total, lowest effort (on the front).
-    let front = &result.front;
-    let pick = |key: &dyn Fn(usize) -> f64| -> Option<usize> {
-        front
-            .iter()
-            .copied()
-            .min_by(|a, b| key(*a).total_cmp(&key(*b)))
-    };
+    // Recommended designs: knee, lowest peak, lowest total, lowest effort (on the front);
+    // the first screen's answer beside them.
     let eval = |i: usize| &result.evaluations[i].1;
-    let mut roles: Vec<(Role, usize)> = Vec::new();
-    if let Some(k) = result.knee {
-        roles.push((Role::Knee, k));
-    }
-    for (role, idx) in [
-        (Role::LowestPeak, pick(&|i| eval(i).objectives[0])),
-        (Role::LowestTotal, pick(&|i| eval(i).objectives[1])),
-        (
-            Role::LowestEffort,
-            pick(&|i| {
-                eval(i)
-                    .details
-                    .limits
-                    .as_ref()
-                    .map_or(f64::INFINITY, |l| l.reactive_power)
-            }),
-        ),
-    ] {
-        if let Some(i) = idx {
-            roles.push((role, i));
-        }
-    }
+    let roles = choice::roles(&result);
+    let answer = choice::answer(&model, &result);
     let mut selected: Vec<(usize, Simulated)> = Vec::new();
     if phases.begin(Phase::Designs, "re-simulating the recommended designs...") {
         let mut chosen: Vec<usize> = roles.iter().map(|r| r.1).collect();
+        chosen.extend(answer.indices());
         chosen.sort_unstable();
         chosen.dedup();
         let simulated: Option<Vec<(usize, Simulated)>> = chosen
@@ -325,7 +301,10 @@ fn execute(
         inputs: studies::inputs(&model),
         baseline: from_run::squeal_prediction(&model, &baseline, &stability),
         pareto: from_run::pareto_points(&result),
-        convergence: from_run::convergence(&result),
+        convergence: from_run::convergence(
+            &result,
+            &dither_opt::report::data::headline_labels(&loaded.problem),
+        ),
         sweeps,
         // Present only for a robust design (the plain judgement attaches none).
         robust_baseline: no_control.details.robust.clone(),
@@ -359,6 +338,8 @@ fn execute(
             }
         }
     }
+    data.decision = decision(&answer, &selected);
+    data.limitations = studies::limitations(&model);
     let studied: Vec<_> = selected
         .iter()
         .map(|(_, s)| (s.label.clone(), s.outcome.design))
@@ -417,7 +398,7 @@ fn execute(
     if record.interrupted {
         let (during, skipped) = phases.summary();
         data.warnings.push(Warning {
-            kind: WarningKind::Other,
+            kind: WarningKind::Interrupted,
             message: format!(
                 "the run was interrupted (Ctrl-C) in phase {during}; skipped: {}. This \
                  report holds the completed phases only (run.json lists them).",
@@ -485,6 +466,10 @@ fn execute(
             files.len(),
             cx.dir.display()
         );
+        if let Some(answer) = dither_opt::report::first_screen::answer_sentence(&data) {
+            say!("answer: {answer}");
+        }
+        say!("report: {}", cx.dir.join("report.html").display());
     }
     if record.interrupted {
         let (during, skipped) = phases.summary();
@@ -505,6 +490,29 @@ fn execute(
         )));
     }
     Ok(())
+}
+
+/// The first screen's answer by design name; `None` where a design it names was not
+/// simulated (the run was cut short before).
+fn decision(answer: &choice::Answer, selected: &[(usize, Simulated)]) -> Option<Decision> {
+    let name = |i: usize| {
+        selected
+            .iter()
+            .find(|(j, _)| *j == i)
+            .map(|(_, s)| s.label.clone())
+    };
+    if answer.indices().iter().any(|&i| name(i).is_none()) {
+        return None;
+    }
+    Some(Decision {
+        recommended: answer.recommended.and_then(|(i, _)| name(i)),
+        basis: answer
+            .recommended
+            .map_or("nothing found is quieter than no control", |(_, b)| b)
+            .to_string(),
+        runner_up: answer.runner_up.and_then(name),
+        candidates: answer.candidates.iter().filter_map(|&i| name(i)).collect(),
+    })
 }
 
 /// The elongation history of a design with rail stacks, against its limit.
@@ -576,7 +584,7 @@ fn model_warnings(model: &Model, loaded: &LoadedProblem) -> Vec<Warning> {
         if let dither_opt::actuator::Actuator::RailStack(stack) = &a.actuator {
             for finding in &stack.findings {
                 out.push(Warning {
-                    kind: WarningKind::Other,
+                    kind: WarningKind::InputData,
                     message: format!(
                         "{}: actuators.entry[{i}] \"{}\": {finding}",
                         loaded.source.name.display(),

@@ -192,7 +192,7 @@ pub(super) fn louder_than_no_control(data: &ReportData) -> Vec<Warning> {
                 _ => (d.peak_spl_db, base.0, "peak"),
             };
             (level >= reference).then(|| Warning {
-                kind: WarningKind::Other,
+                kind: WarningKind::NoGain,
                 message: format!(
                     "{} ({}) is not quieter than no control: {what} SPL {level:.1} dB against \
                      {reference:.1} dB without control",
@@ -255,4 +255,64 @@ pub(super) fn quench_margins(
         }
         other => failure(other),
     })
+}
+
+/// What the model leaves out or fixes by choice, for the first screen: the choices this
+/// problem makes (each stated in its file), the values it marks as calibrated, and what the
+/// model never includes (`docs/MODEL.md`).
+pub(super) fn limitations(model: &Model) -> Vec<String> {
+    use dither_opt::problem::contact::MemoryTime;
+    use dither_opt::track::ContactPosition;
+    let p = &model.loaded.problem;
+    let mut out = Vec::new();
+    let lowest = p.wheel.lowest_nodal_diameters;
+    if lowest > 0 {
+        out.push(format!(
+            "Wheel modes with fewer than {lowest} nodal diameters are left out \
+             (wheel.lowest_nodal_diameters): on the fixed hub the n = 0, 1 modes are not the \
+             wheelset's, and the wheelset (axle, second wheel) is not modelled."
+        ));
+    }
+    if let Some(memory) = p.contact.friction.memory_time {
+        let lag = match memory {
+            MemoryTime::Seconds(tau) => format!("{:.2} ms", tau * 1e3),
+            MemoryTime::Rule(_) => format!(
+                "the contact transit time 2a/V = {:.2} ms",
+                model.contact.friction_memory.unwrap_or(f64::NAN) * 1e3
+            ),
+        };
+        out.push(format!(
+            "The falling friction follows the slip speed with a lag of {lag} \
+             (contact.friction.memory_time), standing in for the contact's tangential \
+             compliance and transient rolling, which the model does not include."
+        ));
+    }
+    out.push(match p.track.contact_position {
+        ContactPosition::AboveSleeper => "The contact stays above a sleeper \
+             (track.contact_position): the wheel rolling over the sleeper bays is not \
+             modelled."
+            .to_string(),
+        ContactPosition::Midspan => "The contact stays at mid-span (track.contact_position): \
+             the wheel rolling over the sleeper bays is not modelled."
+            .to_string(),
+    });
+    for c in dither_opt::problem::calibration::calibrated_values(&model.loaded.source.text) {
+        out.push(format!(
+            "Calibrated in the problem file: {} = {} (line {}: {}).",
+            c.key, c.value, c.line, c.note
+        ));
+    }
+    out.push(
+        "Lateral dynamics only: the rail's vertical-lateral cross receptance and the contact \
+         angle (mode coupling) are not modelled."
+            .to_string(),
+    );
+    if p.listener.pass_by() {
+        out.push(
+            "The squeal is taken as steady along the curve: the pass-by moves the \
+             microphone, not the squeal."
+                .to_string(),
+        );
+    }
+    out
 }

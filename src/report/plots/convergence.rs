@@ -7,13 +7,28 @@ use crate::report::ReportError;
 
 /// Hypervolume against evaluations done.
 pub fn convergence(c: &Convergence) -> Result<Figure, ReportError> {
-    let (rp, rt) = c.reference_point;
+    let point: Vec<String> = c
+        .reference_point
+        .iter()
+        .map(|v| format!("{v:.3}"))
+        .collect();
+    let unit = if c.unit.is_empty() { "dB²" } else { &c.unit };
     let panel = Panel {
         caption: Some(format!(
-            "hypervolume against reference point ({rp:.1} dB, {rt:.1} dB)"
+            "hypervolume against the reference point ({})",
+            if c.objectives.len() == point.len() {
+                c.objectives
+                    .iter()
+                    .zip(&point)
+                    .map(|(o, v)| format!("{o} {v}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            } else {
+                point.join(", ")
+            }
         )),
         x_desc: "evaluations".to_string(),
-        y_desc: "hypervolume (dB²)".to_string(),
+        y_desc: format!("hypervolume ({unit})"),
         series: vec![Series {
             label: String::new(),
             colour: palette(0),
