@@ -6,6 +6,7 @@
 //! otherwise; `cargo test --release <module>::` runs one of them.
 
 mod actuator;
+mod audio;
 mod case_study_front;
 mod case_study_regression;
 mod case_study_squeal;

@@ -434,6 +434,44 @@ fn steady_time_domain_agrees_with_transfer_for_a_wheel_receiver() {
     }
 }
 
+/// A record that starts in the middle of a steady vibration (the analysis window of a run):
+/// from [`Radiator::settled_sample`] on, its pressure is that of the same vibration with its
+/// history (the retarded sum is linear and causal: every element's delay is inside the
+/// record from there on), to FFT rounding; before it, the nearest elements are heard
+/// without the rest of the face, and for a (2,0) face abreast of the wheel, where the
+/// steady field nearly cancels, that start-up is several times the steady pressure.
+#[test]
+fn settled_sample_is_where_the_cut_record_agrees_with_its_history() {
+    let air = Air::default();
+    let receiver = Receiver {
+        position: [0.0, 6.75, 1.04],
+    };
+    let face = ModeFace {
+        nodal_diameters: 2,
+        radii: vec![0.1, 0.46],
+        axial: vec![0.0, 0.2],
+    };
+    let fs = 50e3;
+    let f = 350.0;
+    let rad = Radiator::new(&[face], 0.1, 0.46, &receiver, &air, fs, 5000.0).unwrap();
+    let settled = rad.settled_sample();
+    assert_eq!(settled, rad.first_arrival_sample() + rad.filter_taps() - 1);
+    let (n, history) = (5000, 2000);
+    let tone = |i: usize| (2.0 * PI * f * i as f64 / fs).cos();
+    let long: Vec<f64> = (0..n + history).map(tone).collect();
+    let with_history = rad.pressure(&long, n + history).unwrap();
+    let cut = rad.pressure(&long[history..], n).unwrap();
+    let steady = rad.transfer(0, f).unwrap().norm();
+    let worst_settled = (settled..n)
+        .map(|i| (cut[i] - with_history[history + i]).abs())
+        .fold(0.0, f64::max);
+    println!("settled at {settled}: worst difference {:.1e} of |H|", worst_settled / steady);
+    assert!(worst_settled < 1e-9 * steady, "{worst_settled}");
+    let burst = cut[..settled].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    println!("start-up peak {:.2} x the steady amplitude", burst / steady);
+    assert!(burst > 1.5 * steady, "start-up {burst} vs steady {steady}");
+}
+
 #[test]
 fn bad_inputs_are_errors() {
     let air = Air::default();

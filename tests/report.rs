@@ -313,8 +313,8 @@ fn wav_files_read_back_with_rate_and_common_gain() {
     };
     let base = read("baseline.wav");
     let knee = read("rail-stacks-10.wav");
-    // 20 000 samples at 100 kHz = 0.2 s → 9600 samples at 48 kHz.
-    assert_eq!(base.len(), 9600);
+    // The fixture's pass-by time, 3.5 s, at 48 kHz (the 0.2 s steady signal looped).
+    assert_eq!(base.len(), 168_000);
     let peak = |s: &[f32]| s.iter().fold(0.0f32, |m, v| m.max(v.abs())) as f64;
     // Loudest file at the target peak; the quieter keeps its 1:10 ratio (one common gain).
     assert!(

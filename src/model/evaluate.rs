@@ -338,8 +338,9 @@ impl Model {
     }
 
     /// Runs a design and returns the raw run, the pressure at the receiver over the analysis
-    /// window (Pa, at the integrator's rate; empty if the run was not physical) and the
-    /// outcome.
+    /// window once the sound of the whole wheel face has arrived (Pa, at the integrator's
+    /// rate, from [`crate::radiation::Radiator::settled_sample`] of the window on; empty if
+    /// the run was not physical) and the outcome.
     pub fn run(&self, design: &DesignPoint) -> (SimOutput, Vec<f64>, DesignOutcome) {
         let driven = self.driven(design);
         let row = driven
@@ -397,13 +398,15 @@ impl Model {
         let mut pressure = Vec::new();
         let mut metrics = None;
         if out.state.is_physical() && !w.is_empty() {
-            if let Ok(p) = radiator.pressure(&out.modal_accelerations, w.len()) {
-                // Analyse only what has arrived at the receiver.
-                let first = radiator.first_arrival_sample().min(p.len());
+            if let Ok(mut p) = radiator.pressure(&out.modal_accelerations, w.len()) {
+                // Only the sound of the whole face: before the settled sample the retarded
+                // sum still lacks the far elements (the accelerations count as zero before
+                // the window) and its start-up burst would count as sound.
+                p.drain(..radiator.settled_sample().min(p.len()));
                 let mut analyzer = SpectrumAnalyzer::new();
                 let dither = self.dither_band(design);
                 metrics = analyzer
-                    .metrics_with_dither(&p[first..], out.sample_rate, &self.metrics, dither)
+                    .metrics_with_dither(&p, out.sample_rate, &self.metrics, dither)
                     .ok();
                 pressure = p;
             }

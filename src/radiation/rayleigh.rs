@@ -167,13 +167,28 @@ impl Radiator {
         self.fir.len()
     }
 
+    /// The first sample of `pressure` at which every element's retarded contribution comes
+    /// from the accelerations given (the largest delay plus the interpolator's reach):
+    /// [`Radiator::first_arrival_sample`] plus [`Radiator::filter_taps`] minus one.
+    ///
+    /// Between the first arrival and this sample the sum is a start-up transient, not
+    /// sound: the nearest elements are heard before the rest of the face, whose
+    /// contributions would cancel theirs, has arrived (the accelerations count as zero
+    /// before their first sample). For a wheel mode with nodal diameters the transient can
+    /// be several times the steady pressure, so whoever takes the pressure as the sound at
+    /// the receiver starts here.
+    pub fn settled_sample(&self) -> usize {
+        self.fir.offset() + self.fir.len() - 1
+    }
+
     /// Pressure at the receiver, Pa (Eq 14).
     ///
     /// `accelerations` are the modal accelerations q̈ₘ, mode-major (mode m's samples at
     /// `accelerations[m * n_samples .. (m + 1) * n_samples]`), at the radiator's sample
     /// rate, taken as zero before the first sample. The result has `n_samples` samples on
     /// the same time grid; it is zero before [`Radiator::first_arrival_sample`] (the sound
-    /// has not arrived yet). Retardation is a fractional delay by 6-point Lagrange
+    /// has not arrived yet) and a start-up transient before [`Radiator::settled_sample`]
+    /// (only part of the face heard). Retardation is a fractional delay by 6-point Lagrange
     /// interpolation per element.
     pub fn pressure(
         &self,

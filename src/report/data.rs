@@ -432,8 +432,12 @@ pub struct PressureSignal {
     pub label: String,
     /// Sample rate of `pressure_pa` (Hz): the simulation's output rate.
     pub sample_rate_hz: f64,
-    /// Sound pressure (Pa).
+    /// Sound pressure (Pa): the steady part of the run, once the whole wheel face is heard.
     pub pressure_pa: Vec<f64>,
+    /// The listener's pass-by time T_p (s), where the run has one: the file lasts as long
+    /// (at least [`crate::report::wav::MIN_DURATION_S`]).
+    #[serde(default)]
+    pub passby_time_s: Option<f64>,
 }
 
 /// What the audio writer did.
@@ -441,8 +445,13 @@ pub struct PressureSignal {
 pub struct AudioSummary {
     /// WAV sample rate (Hz).
     pub sample_rate_hz: u32,
-    /// Common gain (full scale per pascal): sample = gain × pressure.
+    /// Common gain (full scale per pascal): sample = gain × pressure; set so that the
+    /// loudest steady signal peaks at [`crate::report::wav::TARGET_PEAK`].
     pub gain_per_pa: f64,
+    /// Length of the crossfade at each seam of the steady loop (s; shorter for a short
+    /// steady signal, per file in [`AudioFile::crossfade_s`]).
+    #[serde(default)]
+    pub crossfade_s: f64,
     /// File names written, with the label they belong to and their peak pressure (Pa).
     pub files: Vec<AudioFile>,
 }
@@ -454,8 +463,28 @@ pub struct AudioFile {
     pub label: String,
     /// File name in the output dir.
     pub file: String,
-    /// Peak |pressure| after resampling (Pa).
+    /// Peak |pressure| of the steady loop written (Pa): the file's peak over the gain.
     pub peak_pa: f64,
+    /// RMS pressure of the steady loop (Pa).
+    #[serde(default)]
+    pub rms_pa: f64,
+    /// Duration of the file (s).
+    #[serde(default)]
+    pub duration_s: f64,
+    /// Length of the steady signal the loop is made of (s).
+    #[serde(default)]
+    pub steady_s: f64,
+    /// Period of the loop (s): the steady signal repeats every `loop_s`; zero when the
+    /// steady signal is as long as the file (no loop).
+    #[serde(default)]
+    pub loop_s: f64,
+    /// Crossfade at each seam (s).
+    #[serde(default)]
+    pub crossfade_s: f64,
+    /// Correlation coefficient of the two stretches crossfaded at the seam (1: the loop
+    /// points are at the same phase).
+    #[serde(default)]
+    pub seam_correlation: f64,
 }
 
 /// Provenance of a run.

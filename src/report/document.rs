@@ -491,30 +491,7 @@ pub fn build(data: &ReportData, figures: &[Figure], warnings: &[Warning]) -> Doc
         None => b.push(missing("convergence history")),
     }
 
-    b.push(h(2, "Audio"));
-    match &data.audio_summary {
-        Some(a) => {
-            b.push(p(format!(
-                "WAV files, 32-bit float mono at {} Hz, one common gain for all files: \
-                 sample = {} × pressure in Pa (full scale 1.0 = {} Pa). Resampled from the \
-                 simulation rate with a windowed-sinc low-pass.",
-                a.sample_rate_hz,
-                fmt_num(a.gain_per_pa),
-                fmt_num(1.0 / a.gain_per_pa)
-            )));
-            b.push(Block::Table {
-                headers: ["signal", "file", "peak pressure"]
-                    .map(String::from)
-                    .to_vec(),
-                rows: a
-                    .files
-                    .iter()
-                    .map(|f| vec![f.label.clone(), f.file.clone(), with_unit(f.peak_pa, "Pa")])
-                    .collect(),
-            });
-        }
-        None => b.push(missing("audio")),
-    }
+    super::audio_block::audio_blocks(data, &mut b);
 
     b.push(h(2, "Provenance"));
     match &data.provenance {

@@ -22,7 +22,8 @@ pub struct Simulated {
     pub label: String,
     /// The run.
     pub output: SimOutput,
-    /// Pressure at the receiver over the analysis window, Pa.
+    /// Pressure at the receiver over the analysis window once the whole wheel face is heard
+    /// (the start-up of the retarded-time sum left out: [`Model::run`]), Pa.
     pub pressure: Vec<f64>,
     /// The outcome.
     pub outcome: DesignOutcome,
@@ -103,6 +104,11 @@ pub fn pressure_signal(sim: &Simulated) -> PressureSignal {
         label: sim.label.clone(),
         sample_rate_hz: sim.output.sample_rate,
         pressure_pa: sim.pressure.clone(),
+        passby_time_s: sim
+            .outcome
+            .listener
+            .as_ref()
+            .map(|l| l.passby.passby_time_s),
     }
 }
 

@@ -24,6 +24,7 @@
 
 use std::path::{Path, PathBuf};
 
+mod audio_block;
 pub mod compare;
 pub mod csv;
 pub mod data;

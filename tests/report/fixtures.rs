@@ -262,11 +262,13 @@ pub fn full_data() -> ReportData {
                 label: "baseline".into(),
                 sample_rate_hz: rate,
                 pressure_pa: sine(20_000, rate, 365.0, 2.0),
+                passby_time_s: Some(3.5),
             },
             PressureSignal {
                 label: KNEE.into(),
                 sample_rate_hz: rate,
                 pressure_pa: sine(20_000, rate, 365.0, 0.2),
+                passby_time_s: Some(3.5),
             },
         ],
         sensitivity_study: None,

@@ -1,0 +1,189 @@
+//! The WAV files of a run: the steady pressure at the receiver, free of the retarded-time
+//! sum's start-up, looped to the pass-by time (at least 3 s) without a click at the seams,
+//! all with one gain set by the steady signals.
+//!
+//! The seam criterion is the signal's own: a step across a seam no larger than the largest
+//! step inside the steady signal (times 1.05, room for the crossfade's slope on two stretches
+//! at nearly the same phase). A loop cut at an arbitrary sample steps by up to twice the
+//! amplitude, about 14 times a 350 Hz tone's largest step at 48 kHz.
+
+use std::f64::consts::PI;
+use std::path::PathBuf;
+
+use dither_opt::model::{DesignPoint, Model};
+use dither_opt::problem::{LoadedProblem, SourceText};
+use dither_opt::report::data::PressureSignal;
+use dither_opt::report::from_run::{pressure_signal, Simulated};
+use dither_opt::report::wav::{
+    encode_wavs, loop_steady, MIN_DURATION_S, TARGET_PEAK, WAV_RATE_HZ,
+};
+
+use crate::run_reliability::fixture::PROBLEM;
+
+const RATE: f64 = WAV_RATE_HZ as f64;
+
+/// Largest |x[k + 1] − x[k]|.
+fn largest_step(x: &[f64]) -> f64 {
+    x.windows(2).fold(0.0, |m, w| m.max((w[1] - w[0]).abs()))
+}
+
+fn peak(x: &[f64]) -> f64 {
+    x.iter().fold(0.0, |m: f64, v| m.max(v.abs()))
+}
+
+/// The samples of a WAV file over the gain (Pa).
+fn pascals(bytes: &[u8], gain: f64) -> Vec<f64> {
+    let mut r = hound::WavReader::new(std::io::Cursor::new(bytes)).expect("wav");
+    assert_eq!(r.spec().sample_rate, WAV_RATE_HZ);
+    r.samples::<f32>()
+        .map(|v| f64::from(v.expect("sample")) / gain)
+        .collect()
+}
+
+/// Two tones that share no period (350 Hz and 1043 Hz), 0.18 s at 48 kHz.
+fn two_tones(amplitude: f64) -> Vec<f64> {
+    (0..8640)
+        .map(|k| {
+            let t = k as f64 / RATE;
+            amplitude * ((2.0 * PI * 350.0 * t).sin() + 0.3 * (2.0 * PI * 1043.0 * t + 1.0).sin())
+        })
+        .collect()
+}
+
+#[test]
+fn the_loop_is_long_and_has_no_step_at_its_seams() {
+    let steady = two_tones(1.0);
+    let length = (MIN_DURATION_S * RATE) as usize;
+    let looped = loop_steady(&steady, length, 3600);
+    let y = &looped.pressure_pa;
+    assert_eq!(y.len(), length);
+    assert!(looped.period > 0 && looped.period + looped.crossfade <= steady.len());
+    println!(
+        "period {} samples, crossfade {}, correlation {:.4}",
+        looped.period, looped.crossfade, looped.correlation
+    );
+    // The 350 Hz tone dominates: a seam at its phase correlates nearly fully.
+    assert!(looped.correlation > 0.95, "{}", looped.correlation);
+    let own = largest_step(&steady);
+    let p = looped.period;
+    let seams: Vec<usize> = (1..length / p).map(|m| m * p).collect();
+    assert!(seams.len() >= 5);
+    for &s in &seams {
+        // Across the seam and through the crossfade after it.
+        let around = &y[s - 2..(s + looped.crossfade + 2).min(length)];
+        let step = largest_step(around);
+        assert!(step <= 1.05 * own, "seam at {s}: step {step} vs {own}");
+    }
+    // A convex blend: never above the steady signal's peak; the level stays (equal gain on
+    // in-phase stretches): RMS within 0.1 dB over each crossfade.
+    assert!(peak(y) <= peak(&steady) * (1.0 + 1e-12));
+    let rms = |x: &[f64]| (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt();
+    let x = looped.crossfade;
+    for &s in &seams {
+        let db = 20.0 * (rms(&y[s..s + x]) / rms(&steady[..x])).log10();
+        assert!(db.abs() < 0.1, "seam at {s}: {db} dB");
+    }
+    // The criterion catches a plain repetition of the steady signal.
+    let plain: Vec<f64> = steady.iter().copied().cycle().take(length).collect();
+    let seam = steady.len();
+    let plain_step = largest_step(&plain[seam - 2..seam + 2]);
+    assert!(plain_step > 1.05 * own, "{plain_step} vs {own}");
+}
+
+#[test]
+fn one_gain_set_by_the_steady_signals_and_files_as_long_as_the_passby() {
+    // Different rates and pass-by times: the louder sets the gain, each lasts T_p or 3 s.
+    let tone = |rate: f64, amplitude: f64| -> Vec<f64> {
+        (0..(0.18 * rate) as usize)
+            .map(|k| amplitude * (2.0 * PI * 350.0 * k as f64 / rate).sin())
+            .collect()
+    };
+    let signals = [
+        PressureSignal {
+            label: "quiet".into(),
+            sample_rate_hz: 100e3,
+            pressure_pa: tone(100e3, 0.05),
+            passby_time_s: Some(4.2),
+        },
+        PressureSignal {
+            label: "loud".into(),
+            sample_rate_hz: 50e3,
+            pressure_pa: tone(50e3, 0.5),
+            passby_time_s: None,
+        },
+        PressureSignal {
+            label: "short pass-by".into(),
+            sample_rate_hz: 48e3,
+            pressure_pa: tone(48e3, 0.2),
+            passby_time_s: Some(1.5),
+        },
+    ];
+    let audio = encode_wavs(&signals).expect("encoded");
+    let gain = audio.summary.gain_per_pa;
+    let loudest = audio
+        .summary
+        .files
+        .iter()
+        .fold(0.0f64, |m, f| m.max(f.peak_pa));
+    assert!((gain * loudest - TARGET_PEAK).abs() < 1e-12);
+    for (((name, bytes), file), (amplitude, duration)) in audio
+        .files
+        .iter()
+        .zip(&audio.summary.files)
+        .zip([(0.05, 4.2), (0.5, 3.0), (0.2, 3.0)])
+    {
+        let p = pascals(bytes, gain);
+        assert_eq!(p.len(), (duration * RATE).round() as usize, "{name}");
+        assert!((file.duration_s - duration).abs() < 1e-9, "{name}");
+        // The file's peak is the steady loop's (the 10 ms fades only lower the ends), and
+        // the steady signal's: the resampler keeps a 350 Hz tone within 1e-3.
+        assert!((peak(&p) - file.peak_pa).abs() < 1e-6 * file.peak_pa, "{name}");
+        assert!((file.peak_pa / amplitude - 1.0).abs() < 1e-3, "{name}");
+        let rms_ratio = file.rms_pa * 2f64.sqrt() / amplitude;
+        assert!((rms_ratio - 1.0).abs() < 2e-3, "{name}: rms {}", file.rms_pa);
+    }
+}
+
+/// The cut-down case study's baseline through its real radiator: the retarded sum's start-up
+/// in the analysis window is above the steady peak, and the WAV's first 50 ms are not (at
+/// most 1.5 times the steady peak: the seam and the resampler stay within a few per cent).
+#[test]
+fn a_real_run_gives_a_wav_without_the_startup_burst() {
+    let loaded = LoadedProblem::from_source(
+        SourceText::new("cut-down.toml", PROBLEM.as_str()),
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("problems"),
+    )
+    .expect("the cut-down case study loads");
+    let model = Model::build(&loaded).expect("model");
+    let sim = Simulated::of(&model, "baseline", &DesignPoint::BASELINE);
+    let steady_peak = peak(&sim.pressure);
+    assert!(steady_peak > 0.0, "the baseline radiates");
+    // The whole window's sum, start-up and all (what the pressure was before it was cut).
+    let raw = model
+        .radiator
+        .pressure(&sim.output.modal_accelerations, sim.output.window.len())
+        .expect("pressure");
+    let first = model.radiator.first_arrival_sample();
+    let settled = model.radiator.settled_sample();
+    assert_eq!(raw.len() - settled, sim.pressure.len());
+    let burst = peak(&raw[first..settled]);
+    println!(
+        "start-up {burst:.3e} Pa over {} samples, steady peak {steady_peak:.3e} Pa",
+        settled - first
+    );
+    let check = |signal: PressureSignal| {
+        let audio = encode_wavs(&[signal]).expect("encoded");
+        let p = pascals(&audio.files[0].1, audio.summary.gain_per_pa);
+        assert!(p.len() as f64 >= MIN_DURATION_S * RATE);
+        peak(&p[..(0.05 * RATE) as usize])
+    };
+    let start = check(pressure_signal(&sim));
+    println!("first 50 ms of the WAV: {:.3} x the steady peak", start / steady_peak);
+    assert!(start <= 1.5 * steady_peak, "{start} vs {steady_peak}");
+    // The same check on the sum from the first arrival, start-up included, fails.
+    let with_startup = check(PressureSignal {
+        pressure_pa: raw[first..].to_vec(),
+        ..pressure_signal(&sim)
+    });
+    assert!(with_startup > 1.5 * steady_peak, "{with_startup} vs {steady_peak}");
+}
