@@ -14,9 +14,7 @@ use dither_opt::model::{DesignPoint, Model};
 use dither_opt::problem::{LoadedProblem, SourceText};
 use dither_opt::report::data::PressureSignal;
 use dither_opt::report::from_run::{pressure_signal, Simulated};
-use dither_opt::report::wav::{
-    encode_wavs, loop_steady, MIN_DURATION_S, TARGET_PEAK, WAV_RATE_HZ,
-};
+use dither_opt::report::wav::{encode_wavs, loop_steady, MIN_DURATION_S, TARGET_PEAK, WAV_RATE_HZ};
 
 use crate::run_reliability::fixture::PROBLEM;
 
@@ -137,53 +135,87 @@ fn one_gain_set_by_the_steady_signals_and_files_as_long_as_the_passby() {
         assert!((file.duration_s - duration).abs() < 1e-9, "{name}");
         // The file's peak is the steady loop's (the 10 ms fades only lower the ends), and
         // the steady signal's: the resampler keeps a 350 Hz tone within 1e-3.
-        assert!((peak(&p) - file.peak_pa).abs() < 1e-6 * file.peak_pa, "{name}");
+        assert!(
+            (peak(&p) - file.peak_pa).abs() < 1e-6 * file.peak_pa,
+            "{name}"
+        );
         assert!((file.peak_pa / amplitude - 1.0).abs() < 1e-3, "{name}");
         let rms_ratio = file.rms_pa * 2f64.sqrt() / amplitude;
-        assert!((rms_ratio - 1.0).abs() < 2e-3, "{name}: rms {}", file.rms_pa);
+        assert!(
+            (rms_ratio - 1.0).abs() < 2e-3,
+            "{name}: rms {}",
+            file.rms_pa
+        );
     }
 }
 
-/// The cut-down case study's baseline through its real radiator: the retarded sum's start-up
-/// in the analysis window is above the steady peak, and the WAV's first 50 ms are not (at
-/// most 1.5 times the steady peak: the seam and the resampler stay within a few per cent).
+/// The peak of the first 50 ms of a signal's WAV file over `steady_peak` (the file at least
+/// 3 s long).
+fn start_over_steady(signal: PressureSignal, steady_peak: f64) -> f64 {
+    let audio = encode_wavs(&[signal]).expect("encoded");
+    let p = pascals(&audio.files[0].1, audio.summary.gain_per_pa);
+    assert!(p.len() as f64 >= MIN_DURATION_S * RATE);
+    peak(&p[..(0.05 * RATE) as usize]) / steady_peak
+}
+
+/// The cut-down case study's radiator (its wheel, mesh and receiver) and its baseline.
+/// Driven in its (2,0) mode by a 350 Hz tone that starts with the record (as the analysis
+/// window does), the retarded sum starts with a burst several times the steady pressure
+/// (tests/radiation.rs): from the settled sample on, the WAV's first 50 ms stay within 1.5
+/// times the steady peak (the seam and the resampler add a few per cent), where the sum from
+/// the first arrival does not. The real run's pressure passes the same check.
 #[test]
-fn a_real_run_gives_a_wav_without_the_startup_burst() {
+fn a_wav_starts_without_the_retarded_sums_startup() {
     let loaded = LoadedProblem::from_source(
         SourceText::new("cut-down.toml", PROBLEM.as_str()),
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("problems"),
     )
     .expect("the cut-down case study loads");
     let model = Model::build(&loaded).expect("model");
-    let sim = Simulated::of(&model, "baseline", &DesignPoint::BASELINE);
-    let steady_peak = peak(&sim.pressure);
-    assert!(steady_peak > 0.0, "the baseline radiates");
-    // The whole window's sum, start-up and all (what the pressure was before it was cut).
-    let raw = model
-        .radiator
-        .pressure(&sim.output.modal_accelerations, sim.output.window.len())
-        .expect("pressure");
-    let first = model.radiator.first_arrival_sample();
-    let settled = model.radiator.settled_sample();
-    assert_eq!(raw.len() - settled, sim.pressure.len());
+    let radiator = &model.radiator;
+    let (first, settled) = (radiator.first_arrival_sample(), radiator.settled_sample());
+
+    let modes = &model.wheel.modes;
+    let squeal = modes
+        .iter()
+        .position(|m| m.nodal_diameters == 2 && m.nodal_circles == 0)
+        .expect("a (2,0) mode");
+    let rate = radiator.sample_rate();
+    let n = (0.05 * rate) as usize;
+    let mut accelerations = vec![0.0; modes.len() * n];
+    for (k, a) in accelerations[squeal * n..][..n].iter_mut().enumerate() {
+        *a = (2.0 * PI * 350.0 * k as f64 / rate).cos();
+    }
+    let raw = radiator.pressure(&accelerations, n).expect("pressure");
+    let steady_peak = peak(&raw[settled..]);
     let burst = peak(&raw[first..settled]);
     println!(
-        "start-up {burst:.3e} Pa over {} samples, steady peak {steady_peak:.3e} Pa",
-        settled - first
+        "(2,0) at 350 Hz: start-up {:.2} x the steady peak",
+        burst / steady_peak
     );
-    let check = |signal: PressureSignal| {
-        let audio = encode_wavs(&[signal]).expect("encoded");
-        let p = pascals(&audio.files[0].1, audio.summary.gain_per_pa);
-        assert!(p.len() as f64 >= MIN_DURATION_S * RATE);
-        peak(&p[..(0.05 * RATE) as usize])
+    let signal = |from: usize| PressureSignal {
+        label: "tone".into(),
+        sample_rate_hz: rate,
+        pressure_pa: raw[from..].to_vec(),
+        passby_time_s: None,
     };
-    let start = check(pressure_signal(&sim));
-    println!("first 50 ms of the WAV: {:.3} x the steady peak", start / steady_peak);
-    assert!(start <= 1.5 * steady_peak, "{start} vs {steady_peak}");
-    // The same check on the sum from the first arrival, start-up included, fails.
-    let with_startup = check(PressureSignal {
-        pressure_pa: raw[first..].to_vec(),
-        ..pressure_signal(&sim)
-    });
-    assert!(with_startup > 1.5 * steady_peak, "{with_startup} vs {steady_peak}");
+    let settled_start = start_over_steady(signal(settled), steady_peak);
+    println!("from the settled sample: {settled_start:.3}");
+    assert!(settled_start <= 1.5, "{settled_start}");
+    // The check can fail: the sum from the first arrival (what the files were cut from
+    // when only the silence before it was left out) is far above it in its first 50 ms.
+    let raw_start = peak(&raw[first..(first + (0.05 * rate) as usize).min(n)]) / steady_peak;
+    assert!(raw_start > 1.5, "{raw_start}");
+
+    let sim = Simulated::of(&model, "baseline", &DesignPoint::BASELINE);
+    assert_eq!(
+        sim.pressure.len(),
+        sim.output.window.len() - settled,
+        "the run's pressure starts at the settled sample"
+    );
+    let steady_peak = peak(&sim.pressure);
+    assert!(steady_peak > 0.0, "the baseline radiates");
+    let run_start = start_over_steady(pressure_signal(&sim), steady_peak);
+    println!("the baseline's WAV: {run_start:.3}");
+    assert!(run_start <= 1.5, "{run_start}");
 }

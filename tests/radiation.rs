@@ -465,7 +465,10 @@ fn settled_sample_is_where_the_cut_record_agrees_with_its_history() {
     let worst_settled = (settled..n)
         .map(|i| (cut[i] - with_history[history + i]).abs())
         .fold(0.0, f64::max);
-    println!("settled at {settled}: worst difference {:.1e} of |H|", worst_settled / steady);
+    println!(
+        "settled at {settled}: worst difference {:.1e} of |H|",
+        worst_settled / steady
+    );
     assert!(worst_settled < 1e-9 * steady, "{worst_settled}");
     let burst = cut[..settled].iter().fold(0.0f64, |m, v| m.max(v.abs()));
     println!("start-up peak {:.2} x the steady amplitude", burst / steady);

@@ -448,8 +448,9 @@ pub struct AudioSummary {
     /// Common gain (full scale per pascal): sample = gain × pressure; set so that the
     /// loudest steady signal peaks at [`crate::report::wav::TARGET_PEAK`].
     pub gain_per_pa: f64,
-    /// Length of the crossfade at each seam of the steady loop (s; shorter for a short
-    /// steady signal, per file in [`AudioFile::crossfade_s`]).
+    /// The longest crossfade at a seam of the steady loops (s): [`crate::report::wav::CROSSFADE_S`]
+    /// or a third of the steady signal if that is shorter (per file in
+    /// [`AudioFile::crossfade_s`]).
     #[serde(default)]
     pub crossfade_s: f64,
     /// File names written, with the label they belong to and their peak pressure (Pa).

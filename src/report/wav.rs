@@ -206,7 +206,9 @@ fn steady_at_wav_rate(signal: &PressureSignal) -> Vec<f64> {
     } else {
         y.clear();
     }
-    y.iter_mut().filter(|v| !v.is_finite()).for_each(|v| *v = 0.0);
+    y.iter_mut()
+        .filter(|v| !v.is_finite())
+        .for_each(|v| *v = 0.0);
     y
 }
 
@@ -220,7 +222,10 @@ pub fn encode_wavs(signals: &[PressureSignal]) -> Result<EncodedAudio, ReportErr
         .iter()
         .map(|s| {
             let steady = steady_at_wav_rate(s);
-            (steady.len(), loop_steady(&steady, file_length(s), crossfade))
+            (
+                steady.len(),
+                loop_steady(&steady, file_length(s), crossfade),
+            )
         })
         .collect();
     let peak_of = |y: &[f64]| y.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
@@ -273,7 +278,7 @@ pub fn encode_wavs(signals: &[PressureSignal]) -> Result<EncodedAudio, ReportErr
         summary: AudioSummary {
             sample_rate_hz: WAV_RATE_HZ,
             gain_per_pa: gain,
-            crossfade_s: crossfade as f64 / rate,
+            crossfade_s: loops.iter().map(|(_, l)| l.crossfade).max().unwrap_or(0) as f64 / rate,
             files: entries,
         },
         files,
