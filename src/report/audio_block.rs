@@ -24,7 +24,7 @@ pub(super) fn audio_blocks(data: &ReportData, out: &mut Vec<Block>) {
         a.sample_rate_hz,
         fmt_num(a.gain_per_pa),
         fmt_num(1.0 / a.gain_per_pa),
-        with_unit(1e3 * a.crossfade_s, "ms"),
+        format!("{:.0} ms", 1e3 * a.crossfade_s),
     )));
     out.push(Block::Table {
         headers: [
@@ -34,7 +34,7 @@ pub(super) fn audio_blocks(data: &ReportData, out: &mut Vec<Block>) {
             "steady signal",
             "loop period",
             "RMS pressure",
-            "RMS level",
+            "RMS level re 20 µPa",
             "peak pressure",
             "gain",
             "peak in file",
