@@ -23,6 +23,7 @@ mod problem_errors;
 mod problem_fuzz;
 mod radiation;
 mod report;
+mod report_plots;
 mod robust_design;
 mod run_outputs;
 mod run_reliability;

@@ -52,8 +52,9 @@ fn every_figure_is_valid_svg_and_png_with_axis_labels() {
         (
             "pareto",
             &[
-                "peak SPL (dB re 20 µPa)",
-                "total SPL (dB re 20 µPa)",
+                "peak SPL, unweighted, dB re 20 µPa",
+                "total SPL, unweighted, dB re 20 µPa",
+                "reactive",
                 "knee",
                 "no control",
                 "wheel patches",
@@ -61,13 +62,13 @@ fn every_figure_is_valid_svg_and_png_with_axis_labels() {
         ),
         (
             "spectra",
-            &["frequency (Hz)", "SPL (dB re 20 µPa)", "one-third-octave"],
+            &["frequency (Hz)", "SPL, unweighted (dB re 20 µPa)", "one-third-octave"],
         ),
         (
             "time-histories",
             &["time (s)", "velocity (mm/s)", "creepage (-)", "force (kN)"],
         ),
-        ("elongation", &["time (s)", "elongation (µm)", "limit"]),
+        ("elongation", &["time (s)", "stroke", "(mm)", "limit"]),
         ("sweep-0-V0", &["V0 (V)", "peak SPL", "total SPL"]),
         ("sweep-1-f0", &["f0 (Hz)"]),
         ("convergence", &["evaluations", "hypervolume (dB²)"]),

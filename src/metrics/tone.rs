@@ -159,6 +159,22 @@ impl DitherBand {
         (off <= half).then_some(harmonic)
     }
 
+    /// The left-out bands of f0 and each harmonic k f0 within `[low, high]` Hz, as
+    /// (lower edge, upper edge) in Hz, each at least `guard_hz` either side of its centre
+    /// (what [`Self::harmonic_holding`] counts as the tone, clipped to the band).
+    pub fn bands_in(&self, [low, high]: [f64; 2], guard_hz: f64) -> Vec<[f64; 2]> {
+        if self.frequency_hz.is_nan() || self.frequency_hz <= 0.0 {
+            return Vec::new();
+        }
+        (1u32..)
+            .map(|k| f64::from(k) * self.frequency_hz)
+            .map(|centre| (centre, self.half_width(centre, guard_hz)))
+            .take_while(|(centre, half)| centre - half <= high)
+            .filter(|(centre, half)| centre + half >= low)
+            .map(|(centre, half)| [(centre - half).max(low), (centre + half).min(high)])
+            .collect()
+    }
+
     /// Whether a line at `frequency_hz` has bins in a left-out band: its main lobe and one
     /// bin (`guard_hz`) either side reach into it. A squeal harmonic just outside a band's
     /// edge still loses part of its lobe to it.
@@ -255,6 +271,19 @@ mod tests {
         let low = DitherBand::tone(100.0);
         assert!(low.harmonic_holding(116.0, 16.6).is_some());
         assert!(low.harmonic_holding(117.0, 16.6).is_none());
+    }
+
+    #[test]
+    fn the_bands_hold_exactly_the_frequencies_counted_as_tone() {
+        let sine = DitherBand::tone(1716.0);
+        let bands = sine.bands_in([50.0, 5000.0], 16.6);
+        assert_eq!(bands.len(), 2, "1716 and 3432 Hz below 5 kHz: {bands:?}");
+        for [lo, hi] in bands {
+            let inside = 0.5 * (lo + hi);
+            assert!(sine.harmonic_holding(inside, 16.6).is_some());
+            assert!(sine.harmonic_holding(lo * 0.999, 16.6).is_none());
+            assert!(sine.harmonic_holding(hi * 1.001, 16.6).is_none());
+        }
     }
 
     #[test]

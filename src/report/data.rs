@@ -36,6 +36,12 @@ pub struct ReportData {
     pub pareto: Vec<ParetoPoint>,
     /// SPL spectra: the baseline (label `baseline`) and selected designs.
     pub spectra: Vec<SpectrumSeries>,
+    /// Where and how the spectra are taken (receiver, weighting, tone), e.g. "fixed
+    /// receiver 7.5 m from the track centre line, 1.2 m above the rail head; unweighted;
+    /// dither tone included": the spectrum plot says it, since the headline levels may be
+    /// another receiver's (the pass-by).
+    #[serde(default)]
+    pub spectrum_receiver: String,
     /// Time histories at the contact: the baseline and selected designs.
     pub time_histories: Vec<TimeHistory>,
     /// Rail stack elongation over time, against its limit (designs with stacks only).
@@ -182,6 +188,21 @@ impl LimitMargin {
         }
     }
 
+    /// The margin in the unit the report shows it in: lengths in metres (a stack's
+    /// elongation, some micrometres) as millimetres, everything else as it is.
+    pub fn for_display(&self) -> LimitMargin {
+        if self.unit == "m" {
+            LimitMargin {
+                unit: "mm".into(),
+                value: self.value * 1e3,
+                limit_value: self.limit_value * 1e3,
+                ..self.clone()
+            }
+        } else {
+            self.clone()
+        }
+    }
+
     /// Margin as a fraction of the limit's magnitude; `None` for a zero limit (no scale).
     pub fn relative_margin(&self) -> Option<f64> {
         (self.limit_value != 0.0).then(|| self.margin() / self.limit_value.abs())
@@ -306,6 +327,10 @@ pub struct SpectrumSeries {
     pub spl_db: Vec<f64>,
     /// One-third-octave band levels (may be empty).
     pub third_octave: Vec<BandLevel>,
+    /// The bands of the dither's own tone (f0 and its harmonics) as the metrics leave them
+    /// out (`metrics::DitherBand::bands_in`): (lower, upper) edge in Hz; empty without dither.
+    #[serde(default)]
+    pub tone_bands_hz: Vec<[f64; 2]>,
 }
 
 /// Contact time histories of one run (as in the paper's Figs 17, 19, 20, 23).
@@ -357,6 +382,21 @@ pub struct Sweep {
     pub total_spl_db: Vec<f64>,
     /// Plot the parameter on a log axis (useful for f0).
     pub log_axis: bool,
+    /// The design the sweep goes through: its name and its value of the swept parameter
+    /// (one of `values`); `None` for a sweep through no evaluated design.
+    #[serde(default)]
+    pub through: Option<SweepThrough>,
+}
+
+/// The design a [`Sweep`] goes through.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepThrough {
+    /// Name of the design (as in the tables).
+    pub design: String,
+    /// Why this design: `recommended (knee of the front)`, `best of rail-stack`, ...
+    pub reason: String,
+    /// The design's value of the swept parameter, in the sweep's unit.
+    pub value: f64,
 }
 
 /// Levels where a failed evaluation has none: stored as `null` (JSON has no NaN), read
@@ -497,6 +537,26 @@ pub struct Warning {
 
 fn default_headline_labels() -> [String; 2] {
     ["peak SPL".to_string(), "total SPL".to_string()]
+}
+
+/// An axis label for a headline level: its name with its weighting and unit, e.g.
+/// "pass-by L_pAFmax, dB(A) re 20 µPa" or "peak SPL, unweighted, dB re 20 µPa".
+pub fn headline_axis(label: &str) -> String {
+    let a_weighted = label.contains("L_pA") || label.ends_with("(A)");
+    let name = label
+        .trim_end_matches(" (A)")
+        .trim_end_matches(" (Z)")
+        .to_string();
+    if a_weighted {
+        let how = if name.contains("L_pA") {
+            ""
+        } else {
+            ", A-weighted"
+        };
+        format!("{name}{how}, dB(A) re 20 µPa")
+    } else {
+        format!("{name}, unweighted, dB re 20 µPa")
+    }
 }
 
 /// The names of the headline levels of a problem (`[listener] headline`).

@@ -203,6 +203,7 @@ pub(super) fn design_blocks(data: &ReportData, d: &DesignSummary, out: &mut Vec<
             .margins
             .iter()
             .map(|m| {
+                let m = &m.for_display();
                 vec![
                     m.limit.clone(),
                     with_unit(m.value, &m.unit),

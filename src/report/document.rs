@@ -123,7 +123,7 @@ pub fn all_warnings(data: &ReportData) -> Vec<Warning> {
         }));
     }
     for d in &data.designs {
-        for m in &d.margins {
+        for m in d.margins.iter().map(|m| m.for_display()) {
             let violated = m.margin() < 0.0;
             let near = m.relative_margin().is_some_and(|r| r < NEAR_LIMIT_FRACTION);
             if violated || near {
@@ -136,7 +136,7 @@ pub fn all_warnings(data: &ReportData) -> Vec<Warning> {
                         m.limit,
                         with_unit(m.value, &m.unit),
                         with_unit(m.limit_value, &m.unit),
-                        margin_text(m)
+                        margin_text(&m)
                     ),
                 });
             }

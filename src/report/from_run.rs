@@ -70,12 +70,28 @@ pub fn spectrum_series(model: &Model, sim: &Simulated) -> Option<SpectrumSeries>
             l.push(levels[k]);
         }
     }
+    let tone_bands_hz = model
+        .dither_band(&model.driven(&sim.outcome.design))
+        .map(|d| d.bands_in(model.metrics.band_hz, spectrum.line_guard_hz()))
+        .unwrap_or_default();
     Some(SpectrumSeries {
         label: sim.label.clone(),
         frequency_hz: f,
         spl_db: l,
         third_octave: thirds(metrics),
+        tone_bands_hz,
     })
+}
+
+/// What the spectra of [`spectrum_series`] are: the fixed receiver's pressure, unweighted,
+/// the dither tone included (for [`super::data::ReportData::spectrum_receiver`]).
+pub fn spectrum_receiver(model: &Model) -> String {
+    let r = &model.loaded.problem.radiation;
+    format!(
+        "fixed receiver {} m from the track centre line, {} m above the rail head, {} m \
+         along the track from the wheel; unweighted; dither tone included",
+        r.lateral_distance, r.receiver_height, r.along_track_offset
+    )
 }
 
 fn thirds(m: &AcousticMetrics) -> Vec<BandLevel> {

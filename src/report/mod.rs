@@ -40,6 +40,7 @@ pub mod progress;
 mod record;
 pub mod sensitivity;
 pub mod single_file;
+pub mod sweep_plan;
 pub mod validation;
 pub mod wav;
 
@@ -194,7 +195,11 @@ pub fn render_figures(data: &ReportData) -> Result<Vec<Figure>, ReportError> {
         )?);
     }
     if !data.spectra.is_empty() {
-        figures.push(plots::spectra(&data.spectra)?);
+        figures.push(plots::spectra(
+            &data.spectra,
+            &data.spectrum_receiver,
+            &data.headline_labels,
+        )?);
     }
     if !data.time_histories.is_empty() {
         figures.push(plots::time_histories(&data.time_histories)?);

@@ -175,20 +175,14 @@ pub fn peak_table(study: &SensitivityStudy, subject: usize) -> Sensitivity {
     }
 }
 
-/// The subjects of the tornado: the baseline and the design recommended for peak SPL (else
-/// the first design).
+/// The subjects of the tornado: the baseline and every design studied (in a run, the
+/// recommended designs: knee, lowest peak, lowest total, lowest effort, each once).
 pub fn tornado_subjects(study: &SensitivityStudy) -> Vec<usize> {
-    let best = study
-        .recommended
-        .iter()
-        .find(|r| r.objective == Objective::PeakSpl)
-        .map(|r| r.subject)
-        .or_else(|| (study.subjects.len() > 1).then_some(1));
-    std::iter::once(0).chain(best).collect()
+    (0..study.subjects.len()).collect()
 }
 
 /// The tornado plot: Δ peak SPL at each factor's low and high value, largest swing on top,
-/// one panel for the baseline and one for the best design.
+/// one panel for the baseline and one for each recommended design.
 pub fn tornado(study: &SensitivityStudy) -> Result<Figure, ReportError> {
     let tables: Vec<(String, Sensitivity)> = tornado_subjects(study)
         .into_iter()

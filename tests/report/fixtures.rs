@@ -108,11 +108,18 @@ pub fn spectrum(label: &str, peak: f64) -> SpectrumSeries {
             }
         })
         .collect();
+    // A design's dither tone at 10 kHz and its harmonic at 20 kHz.
+    let tone_bands_hz = if label == "baseline" {
+        Vec::new()
+    } else {
+        vec![[9_710.0, 10_290.0], [19_420.0, 20_000.0]]
+    };
     SpectrumSeries {
         label: label.into(),
         frequency_hz: f,
         spl_db: spl,
         third_octave,
+        tone_bands_hz,
     }
 }
 
@@ -198,6 +205,7 @@ pub fn full_data() -> ReportData {
         ],
         pareto: pareto_points(),
         spectra: vec![spectrum("baseline", 70.0), spectrum(KNEE, 40.0)],
+        spectrum_receiver: "fixed receiver 7.5 m from the track centre line".into(),
         time_histories: vec![history("baseline", 1.0), history(KNEE, 0.1)],
         elongation: vec![ElongationHistory {
             label: KNEE.into(),
@@ -217,6 +225,7 @@ pub fn full_data() -> ReportData {
                 peak_spl_db: vec![110.0, 100.0, 90.0, 85.0],
                 total_spl_db: vec![115.0, 108.0, 100.0, 98.0],
                 log_axis: false,
+                through: None,
             },
             Sweep {
                 title: "rail stacks, V0 = 10 V".into(),
@@ -226,6 +235,7 @@ pub fn full_data() -> ReportData {
                 peak_spl_db: vec![110.0, 100.0, 90.0, 85.0, 88.0],
                 total_spl_db: vec![115.0, 108.0, 100.0, 98.0, 99.0],
                 log_axis: true,
+                through: None,
             },
         ],
         convergence: Some(Convergence {

@@ -306,18 +306,6 @@ fn execute(
             None => phases.end(Phase::Designs, PhaseState::Skipped),
         }
     }
-    let mut sweeps = Vec::new();
-    if args.no_sweeps {
-        phases.not_requested(Phase::Sweeps);
-    } else if phases.begin(Phase::Sweeps, "the sweeps...") {
-        match studies::sweeps(&model, &interrupt) {
-            Ok(s) => {
-                sweeps = s;
-                phases.end(Phase::Sweeps, PhaseState::Done);
-            }
-            Err(_) => phases.end(Phase::Sweeps, PhaseState::Skipped),
-        }
-    }
 
     let mut data = ReportData {
         problem_name: loaded.problem.name.clone(),
@@ -326,7 +314,7 @@ fn execute(
         baseline: from_run::squeal_prediction(&model, &baseline, &stability),
         pareto: from_run::pareto_points(&result),
         convergence: from_run::convergence(&result),
-        sweeps,
+        spectrum_receiver: from_run::spectrum_receiver(&model),
         // Present only for a robust design (the plain judgement attaches none).
         robust_baseline: no_control.details.robust.clone(),
         ..Default::default()
@@ -364,6 +352,18 @@ fn execute(
         .map(|(_, s)| (s.label.clone(), s.outcome.design))
         .collect();
     data.quench_ranking = from_run::quench_ranking(&result);
+    // The sweeps go through the designs chosen above (or the ranking's best).
+    if args.no_sweeps {
+        phases.not_requested(Phase::Sweeps);
+    } else if phases.begin(Phase::Sweeps, "the sweeps...") {
+        match studies::sweeps(&model, &data, &interrupt) {
+            Ok(s) => {
+                data.sweeps = s;
+                phases.end(Phase::Sweeps, PhaseState::Done);
+            }
+            Err(_) => phases.end(Phase::Sweeps, PhaseState::Skipped),
+        }
+    }
     if args.sensitivity.no_sensitivity {
         phases.not_requested(Phase::Sensitivity);
         phases.not_requested(Phase::Margins);

@@ -1,99 +1,180 @@
-//! The studies of `run` besides the search: the sweeps, the quench margins, the problem
+//! The studies of `run` besides the search: the sweeps through the recommended designs, the quench margins, the problem
 //! summary and the warnings about the recommended designs.
 
 use rayon::prelude::*;
 
 use dither_opt::interrupt::{Interrupt, Interrupted};
 use dither_opt::model::{DesignOutcome, DesignPoint, Model};
-use dither_opt::report::data::{InputRow, ReportData, Role, Sweep, Warning, WarningKind};
+use dither_opt::report::data::{
+    InputRow, Quantity, ReportData, Role, Sweep, SweepThrough, Warning, WarningKind,
+};
+use dither_opt::report::sweep_plan::{sweep_origins, sweep_values, SweepOrigin, SWEEP_POINTS};
 
 use crate::cli::{failure, CliError};
 
-/// One point of a sweep: catalogue index, kind (0: V0, 1: f0), V0 (V), f0 (Hz).
-type SweepJob = (usize, usize, f64, f64);
+/// One point of a sweep: the sweep's index in the plan and the design evaluated.
+type SweepJob = (usize, DesignPoint);
 
-/// The V0 and f0 sweeps of each catalogue entry around the paper's design (10 V, 10 kHz);
-/// [`Interrupted`] (and no sweep) once `interrupt` is requested.
-pub(super) fn sweeps(model: &Model, interrupt: &Interrupt) -> Result<Vec<Sweep>, Interrupted> {
+/// One planned sweep: the design it goes through and its point, the swept parameter (f0 or
+/// V0) and its values.
+struct PlannedSweep {
+    origin: SweepOrigin,
+    point: DesignPoint,
+    frequency: bool,
+    values: Vec<f64>,
+}
+
+/// The paper's design (10 V, 10 kHz, each clamped into the problem's range), swept through
+/// where the run evaluated no design worth it: one per catalogue entry.
+fn paper_origins(model: &Model) -> Vec<SweepOrigin> {
     let d = &model.loaded.problem.design;
-    let lerp = |r: [f64; 2], i: usize| r[0] + (r[1] - r[0]) * i as f64 / 4.0;
-    // (catalogue index, sweep kind 0 = V0 / 1 = f0, V0, f0)
-    let mut jobs: Vec<SweepJob> = Vec::new();
-    for (a, entry) in model.actuators.iter().enumerate() {
-        let amplitude = d.amplitude_range(entry.actuator.name());
-        let vmax = amplitude[1].min(dither_opt::actuator::limits::max_amplitude(
-            &entry.actuator,
-            entry.actuator.bias(),
-        ));
-        for i in 0..5 {
-            jobs.push((
-                a,
-                0,
-                lerp([amplitude[0], vmax], i),
-                10_000f64.clamp(d.frequency_hz[0], d.frequency_hz[1]),
-            ));
-            jobs.push((
-                a,
-                1,
-                10f64.clamp(amplitude[0], vmax),
-                lerp(d.frequency_hz, i),
-            ));
-        }
-    }
-    let outcomes: Vec<DesignOutcome> = jobs
-        .par_iter()
-        .map(|&(a, _, v, f)| {
-            // The safe point: between evaluations.
-            (!interrupt.is_requested()).then(|| {
-                model.evaluate(&DesignPoint {
-                    actuator: Some(a),
-                    amplitude: v,
-                    frequency: f,
-                    relative_bandwidth: None,
-                })
-            })
+    model
+        .actuators
+        .iter()
+        .map(|entry| {
+            let name = entry.actuator.name();
+            let amplitude = d.amplitude_range(name);
+            let v0 = 10f64.clamp(amplitude[0], amplitude[1]);
+            let f0 = 10_000f64.clamp(d.frequency_hz[0], d.frequency_hz[1]);
+            SweepOrigin {
+                design: format!("{name} at the paper's design, {v0} V, {f0} Hz"),
+                reason: "nothing recommended or ranked".into(),
+                actuator: name.to_string(),
+                variables: vec![
+                    Quantity {
+                        name: "V0".into(),
+                        value: v0,
+                        unit: "V".into(),
+                    },
+                    Quantity {
+                        name: "f0".into(),
+                        value: f0,
+                        unit: "Hz".into(),
+                    },
+                ],
+            }
         })
-        .collect::<Option<_>>()
-        .ok_or(Interrupted)?;
-    let mut out = Vec::new();
-    for (a, entry) in model.actuators.iter().enumerate() {
-        for kind in 0..2 {
-            let picked: Vec<(&SweepJob, &DesignOutcome)> = jobs
-                .iter()
-                .zip(&outcomes)
-                .filter(|(j, _)| j.0 == a && j.1 == kind)
-                .collect();
-            let level = |o: &DesignOutcome, total: bool| {
-                let level = if total {
-                    o.second_level()
-                } else {
-                    o.first_level()
-                };
-                level.unwrap_or(f64::NAN)
+        .collect()
+}
+
+/// The V0 and f0 sweeps through each design of [`sweep_origins`] (else the paper's design
+/// on each catalogue entry), [`SWEEP_POINTS`] each over the actuator's own V0 range and
+/// the problem's f0 range; [`Interrupted`] (and no sweep) once `interrupt` is requested.
+pub(super) fn sweeps(
+    model: &Model,
+    data: &ReportData,
+    interrupt: &Interrupt,
+) -> Result<Vec<Sweep>, Interrupted> {
+    let d = &model.loaded.problem.design;
+    let mut origins = sweep_origins(data);
+    if origins.is_empty() {
+        origins = paper_origins(model);
+    }
+    let mut plan: Vec<PlannedSweep> = Vec::new();
+    for origin in origins {
+        let Some(a) = model
+            .actuators
+            .iter()
+            .position(|e| e.actuator.name() == origin.actuator)
+        else {
+            continue;
+        };
+        let entry = &model.actuators[a].actuator;
+        let amplitude = d.amplitude_range(entry.name());
+        let vmax = amplitude[1].min(dither_opt::actuator::limits::max_amplitude(
+            entry,
+            entry.bias(),
+        ));
+        let (Some(v0), Some(f0)) = (origin.variable("V0"), origin.variable("f0")) else {
+            continue;
+        };
+        let point = DesignPoint {
+            actuator: Some(a),
+            amplitude: v0,
+            frequency: f0,
+            relative_bandwidth: origin.variable("band width"),
+        };
+        for frequency in [false, true] {
+            let values = if frequency {
+                sweep_values(d.frequency_hz, f0, SWEEP_POINTS)
+            } else {
+                sweep_values([amplitude[0], vmax], v0, SWEEP_POINTS)
             };
-            out.push(Sweep {
-                title: format!(
-                    "{}: {}",
-                    entry.actuator.name(),
-                    if kind == 0 {
-                        "voltage amplitude at f0 = 10 kHz"
-                    } else {
-                        "dither frequency at V0 = 10 V"
-                    }
-                ),
-                parameter: if kind == 0 { "V0".into() } else { "f0".into() },
-                unit: if kind == 0 { "V".into() } else { "Hz".into() },
-                values: picked
-                    .iter()
-                    .map(|(j, _)| if kind == 0 { j.2 } else { j.3 })
-                    .collect(),
-                peak_spl_db: picked.iter().map(|(_, o)| level(o, false)).collect(),
-                total_spl_db: picked.iter().map(|(_, o)| level(o, true)).collect(),
-                log_axis: false,
+            plan.push(PlannedSweep {
+                origin: origin.clone(),
+                point,
+                frequency,
+                values,
             });
         }
     }
-    Ok(out)
+    let jobs: Vec<SweepJob> = plan
+        .iter()
+        .enumerate()
+        .flat_map(|(i, s)| {
+            s.values.iter().map(move |&v| {
+                let point = if s.frequency {
+                    DesignPoint {
+                        frequency: v,
+                        ..s.point
+                    }
+                } else {
+                    DesignPoint {
+                        amplitude: v,
+                        ..s.point
+                    }
+                };
+                (i, point)
+            })
+        })
+        .collect();
+    let outcomes: Vec<DesignOutcome> = jobs
+        .par_iter()
+        .map(|(_, point)| {
+            // The safe point: between evaluations.
+            (!interrupt.is_requested()).then(|| model.evaluate(point))
+        })
+        .collect::<Option<_>>()
+        .ok_or(Interrupted)?;
+    let level = |o: &DesignOutcome, total: bool| {
+        let level = if total {
+            o.second_level()
+        } else {
+            o.first_level()
+        };
+        level.unwrap_or(f64::NAN)
+    };
+    Ok(plan
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let picked: Vec<&DesignOutcome> = jobs
+                .iter()
+                .zip(&outcomes)
+                .filter(|(j, _)| j.0 == i)
+                .map(|(_, o)| o)
+                .collect();
+            let (parameter, unit, value, other) = if s.frequency {
+                ("f0", "Hz", s.point.frequency, format!("V0 = {:.3} V", s.point.amplitude))
+            } else {
+                ("V0", "V", s.point.amplitude, format!("f0 = {:.0} Hz", s.point.frequency))
+            };
+            Sweep {
+                title: format!("{parameter} through {} at {other}", s.origin.design),
+                parameter: parameter.into(),
+                unit: unit.into(),
+                values: s.values.clone(),
+                peak_spl_db: picked.iter().map(|o| level(o, false)).collect(),
+                total_spl_db: picked.iter().map(|o| level(o, true)).collect(),
+                log_axis: s.values.first().is_some_and(|v| *v > 0.0),
+                through: Some(SweepThrough {
+                    design: s.origin.design.clone(),
+                    reason: s.origin.reason.clone(),
+                    value,
+                }),
+            }
+        })
+        .collect())
 }
 
 /// The problem summary table: the resolved inputs and what the model built from them.

@@ -208,6 +208,34 @@ pub fn envelope(x: &[f64], y: &[f64], max_points: usize) -> Vec<(f64, f64)> {
     out
 }
 
+/// The band a series fills when drawn at `columns` pixel columns over `range`: each
+/// column's minimum and maximum, as (upper edge, lower edge) at the column centres
+/// (columns without a finite sample are skipped). An oscillation too fast to draw as a line
+/// shows as the band it fills instead of a solid block of strokes.
+pub fn column_envelope(
+    x: &[f64],
+    y: &[f64],
+    range: &Range<f64>,
+    columns: usize,
+) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+    let columns = columns.max(1);
+    let span = range.end - range.start;
+    let mut cells = vec![(f64::INFINITY, f64::NEG_INFINITY); columns];
+    for (&t, &v) in x.iter().zip(y) {
+        if !(t.is_finite() && v.is_finite()) || t < range.start || t > range.end || span <= 0.0 {
+            continue;
+        }
+        let c = (((t - range.start) / span) * columns as f64) as usize;
+        let cell = &mut cells[c.min(columns - 1)];
+        *cell = (cell.0.min(v), cell.1.max(v));
+    }
+    let centre = |c: usize| range.start + span * (c as f64 + 0.5) / columns as f64;
+    let filled = cells.iter().enumerate().filter(|(_, m)| m.0 <= m.1);
+    let upper = filled.clone().map(|(c, m)| (centre(c), m.1)).collect();
+    let lower = filled.map(|(c, m)| (centre(c), m.0)).collect();
+    (upper, lower)
+}
+
 /// Pick a unit prefix for values of this magnitude: (scale to multiply by, prefix).
 pub fn si_prefix(max_abs: f64) -> (f64, &'static str) {
     match max_abs {

@@ -29,6 +29,7 @@ pub fn convergence(c: &Convergence) -> Result<Figure, ReportError> {
         log_x: false,
         y_floor: None,
         legend: false,
+        ..Default::default()
     };
     render(
         "convergence",

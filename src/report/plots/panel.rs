@@ -1,5 +1,6 @@
 //! A panel of lines: the building block of the spectrum, time-history, sweep and
-//! convergence plots (linear or logarithmic x axis, optional horizontal reference lines).
+//! convergence plots (linear or logarithmic x axis, envelope bands, shaded x intervals,
+//! vertical marks). The legend is drawn in a strip right of the axes, never over the data.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -18,6 +19,37 @@ pub enum LineKind {
     Dashed,
     /// Solid line with a dot at each point (sweeps).
     Markers,
+    /// A filled band: the points are its outline (the upper edge left to right, then the
+    /// lower edge right to left), as [`band_outline`] makes it.
+    Band,
+}
+
+/// The outline of the band between `lower` and `upper` (same x values, increasing) for
+/// [`LineKind::Band`].
+pub fn band_outline(upper: &[(f64, f64)], lower: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    upper.iter().chain(lower.iter().rev()).copied().collect()
+}
+
+/// An x interval shaded over the whole height of a panel (e.g. the dither-tone bands).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shade {
+    /// Lower and upper edge in plot units.
+    pub from: f64,
+    /// Upper edge in plot units.
+    pub to: f64,
+    /// Colour (drawn translucent).
+    pub colour: RGBColor,
+}
+
+/// A vertical line across a panel at one x value (e.g. the design a sweep goes through).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mark {
+    /// x in plot units.
+    pub x: f64,
+    /// Legend text (empty: not in the legend).
+    pub label: String,
+    /// Colour.
+    pub colour: RGBColor,
 }
 
 /// One line of a panel.
@@ -50,8 +82,74 @@ pub struct Panel {
     pub log_x: bool,
     /// y values below this are clipped to it (keeps a deep spectral floor out of the range).
     pub y_floor: Option<f64>,
-    /// Show the legend.
+    /// Show the legend (in a strip right of the axes).
     pub legend: bool,
+    /// x intervals shaded over the panel's height; the first carries `shade_label` in the
+    /// legend.
+    pub shades: Vec<Shade>,
+    /// Legend text of the shaded intervals.
+    pub shade_label: String,
+    /// Vertical lines.
+    pub marks: Vec<Mark>,
+    /// The x range to show (default: the data's).
+    pub x_range: Option<std::ops::Range<f64>>,
+}
+
+/// Width of the legend strip for these labels (px): DejaVu Sans averages about 0.55 em a
+/// glyph, plus the sample line and margins.
+fn legend_width(labels: &[&str]) -> u32 {
+    let longest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+    ((longest as f64 * 0.55 * TICK_PX as f64) as u32 + 64).clamp(120, 420)
+}
+
+/// One legend entry: what its sample looks like.
+#[derive(Debug, Clone, Copy)]
+pub enum Swatch {
+    /// A line of this colour and width.
+    Line(RGBColor, u32),
+    /// A dashed line.
+    Dashed(RGBColor, u32),
+    /// A filled box (a band or a shaded interval).
+    Fill(RGBColor),
+}
+
+/// Draw legend entries top-down in `area`, starting at pixel row `top`.
+pub fn draw_legend_column<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(String, Swatch)],
+    top: i32,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let step = TICK_PX as i32 + 10;
+    let x = 8;
+    for (i, (text, swatch)) in entries.iter().enumerate() {
+        let y = top + step * i as i32;
+        match *swatch {
+            Swatch::Line(c, w) => {
+                area.draw(&PathElement::new(vec![(x, y), (x + 28, y)], c.stroke_width(w)))?
+            }
+            Swatch::Dashed(c, w) => {
+                for k in 0..3 {
+                    let x0 = x + 11 * k;
+                    area.draw(&PathElement::new(
+                        vec![(x0, y), (x0 + 7, y)],
+                        c.stroke_width(w),
+                    ))?;
+                }
+            }
+            Swatch::Fill(c) => {
+                area.draw(&Rectangle::new([(x, y - 7), (x + 28, y + 7)], c.mix(0.45).filled()))?
+            }
+        }
+        area.draw(&Text::new(
+            text.clone(),
+            (x + 36, y - TICK_PX as i32 / 2 - 1),
+            font(TICK_PX),
+        ))?;
+    }
+    Ok(())
 }
 
 /// Format a frequency-like tick: 100, 1k, 2.5k, 10k.
@@ -105,42 +203,105 @@ macro_rules! draw_body {
             .y_label_formatter(&|v| tick_label(*v, y_span))
             .draw()?;
         let floor = $y_range.start;
+        let top = $y_range.end;
+        for sh in &$self.shades {
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(sh.from, floor), (sh.to, top)],
+                sh.colour.mix(0.22).filled(),
+            )))?;
+        }
         for s in &$self.series {
             let pts: Vec<(f64, f64)> = s.points.iter().map(|&(x, y)| (x, y.max(floor))).collect();
             let style = s.colour.stroke_width(s.width);
             let colour = s.colour;
-            let width = s.width;
-            let drawn = match s.kind {
-                LineKind::Solid => chart.draw_series(LineSeries::new(pts, style))?,
-                LineKind::Dashed => chart.draw_series(DashedLineSeries::new(pts, 10, 6, style))?,
+            match s.kind {
+                LineKind::Solid => {
+                    chart.draw_series(LineSeries::new(pts, style))?;
+                }
+                LineKind::Dashed => {
+                    chart.draw_series(DashedLineSeries::new(pts, 10, 6, style))?;
+                }
                 LineKind::Markers => {
                     chart.draw_series(LineSeries::new(pts.clone(), style))?;
-                    chart
-                        .draw_series(pts.into_iter().map(|p| Circle::new(p, 4, colour.filled())))?
+                    chart.draw_series(
+                        pts.into_iter().map(|p| Circle::new(p, 4, colour.filled())),
+                    )?;
                 }
-            };
-            if !s.label.is_empty() {
-                drawn.label(s.label.as_str()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(width.max(2)))
-                });
+                LineKind::Band => {
+                    chart.draw_series(std::iter::once(Polygon::new(
+                        pts.clone(),
+                        colour.mix(0.45).filled(),
+                    )))?;
+                    let mut outline = pts;
+                    if let Some(&first) = outline.first() {
+                        outline.push(first);
+                    }
+                    chart.draw_series(LineSeries::new(outline, colour.stroke_width(1)))?;
+                }
             }
         }
-        if $self.legend && $self.series.iter().any(|s| !s.label.is_empty()) {
-            chart
-                .configure_series_labels()
-                .label_font(font(TICK_PX))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()?;
+        for m in &$self.marks {
+            chart.draw_series(DashedLineSeries::new(
+                vec![(m.x, floor), (m.x, top)],
+                8,
+                5,
+                m.colour.stroke_width(2),
+            ))?;
         }
         Ok(())
     }};
 }
 
 impl Panel {
-    /// Draw the panel filling `area`.
+    /// The legend's entries: the labelled series, the shaded intervals, the marks.
+    pub fn legend_entries(&self) -> Vec<(String, Swatch)> {
+        let mut out: Vec<(String, Swatch)> = self
+            .series
+            .iter()
+            .filter(|s| !s.label.is_empty())
+            .map(|s| {
+                let swatch = match s.kind {
+                    LineKind::Band => Swatch::Fill(s.colour),
+                    LineKind::Dashed => Swatch::Dashed(s.colour, s.width.max(2)),
+                    _ => Swatch::Line(s.colour, s.width.max(2)),
+                };
+                (s.label.clone(), swatch)
+            })
+            .collect();
+        if let Some(sh) = self.shades.first() {
+            out.push((self.shade_label.clone(), Swatch::Fill(sh.colour)));
+        }
+        out.extend(
+            self.marks
+                .iter()
+                .filter(|m| !m.label.is_empty())
+                .map(|m| (m.label.clone(), Swatch::Dashed(m.colour, 2))),
+        );
+        out
+    }
+
+    /// Draw the panel filling `area`: the axes, and the legend (if any) in a strip on the
+    /// right.
     pub fn draw_on<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        let entries = if self.legend {
+            self.legend_entries()
+        } else {
+            Vec::new()
+        };
+        if entries.is_empty() {
+            return self.draw_axes(area);
+        }
+        let labels: Vec<&str> = entries.iter().map(|e| e.0.as_str()).collect();
+        let width = legend_width(&labels) as i32;
+        let (plot, legend) = area.split_horizontally(area.dim_in_pixel().0 as i32 - width);
+        self.draw_axes(&plot)?;
+        draw_legend_column(&legend, &entries, 60)
+    }
+
+    fn draw_axes<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
@@ -164,14 +325,17 @@ impl Panel {
             }
         }
         if self.log_x {
-            let x_range = log_range(xs());
+            let x_range = self.x_range.clone().unwrap_or_else(|| log_range(xs()));
             draw_body!(self, area, x_range.log_scale(), y_range, &|v: &f64| {
                 engineering_tick(*v)
             })
         } else {
             // Dots at the ends of a marked line need room; a time series fills the axis.
             let has_markers = self.series.iter().any(|s| s.kind == LineKind::Markers);
-            let x_range = padded_range(xs(), if has_markers { 0.03 } else { 0.0 });
+            let x_range = self
+                .x_range
+                .clone()
+                .unwrap_or_else(|| padded_range(xs(), if has_markers { 0.03 } else { 0.0 }));
             let x_span = x_range.end - x_range.start;
             draw_body!(self, area, x_range, y_range, &|v: &f64| tick_label(
                 *v, x_span

@@ -8,14 +8,15 @@ use super::common::{
     font, padded_range, palette, render, tick_label, Draw, DrawResult, Figure, CAPTION_PX,
     GRID_COLOUR, LABEL_PX, TICK_PX,
 };
-use super::panel::{LineKind, Panel, PanelStack, Series};
-use crate::report::data::{Sensitivity, Sweep};
+use super::panel::{LineKind, Mark, Panel, PanelStack, Series};
+use crate::report::data::{headline_axis, Sensitivity, Sweep};
 use crate::report::document::fmt_num;
 use crate::report::output::safe_file_stem;
 use crate::report::ReportError;
 
-/// One sweep: peak and total SPL against the swept parameter. The figure is named
-/// `sweep-<index>-<parameter>` so several sweeps of one parameter do not collide.
+/// One sweep: peak and total SPL against the swept parameter, the design it goes through
+/// marked by a dashed line. The figure is named `sweep-<index>-<parameter>` so several
+/// sweeps of one parameter do not collide.
 pub fn sweep(index: usize, sweep: &Sweep, labels: &[String; 2]) -> Result<Figure, ReportError> {
     let line = |label: &str, colour, y: &[f64]| Series {
         label: label.to_string(),
@@ -34,22 +35,42 @@ pub fn sweep(index: usize, sweep: &Sweep, labels: &[String; 2]) -> Result<Figure
     } else {
         sweep.unit.clone()
     };
+    let marks = sweep
+        .through
+        .iter()
+        .map(|t| Mark {
+            x: t.value,
+            label: format!("design: {} = {} {}", sweep.parameter, fmt_num(t.value), sweep.unit),
+            colour: RGBColor(90, 90, 90),
+        })
+        .collect();
     let panel = Panel {
-        caption: Some(format!("sweep of {}: {}", sweep.parameter, sweep.title)),
+        caption: Some(sweep.title.clone()),
         x_desc: format!("{} ({unit})", sweep.parameter),
-        y_desc: "SPL (dB re 20 µPa)".to_string(),
+        y_desc: "level (dB re 20 µPa)".to_string(),
         series: vec![
             line(&labels[0], palette(3), &sweep.peak_spl_db),
             line(&labels[1], palette(0), &sweep.total_spl_db),
         ],
         log_x: sweep.log_axis,
-        y_floor: None,
         legend: true,
+        marks,
+        ..Default::default()
     };
     let name = format!("sweep-{index}-{}", safe_file_stem(&sweep.parameter));
+    let why = sweep
+        .through
+        .as_ref()
+        .map_or(String::new(), |t| format!(" ({})", t.reason));
+    let levels = format!("{}; {}", headline_axis(&labels[0]), headline_axis(&labels[1]));
     render(
         &name,
-        &format!("Sweep of {}: {}", sweep.parameter, sweep.title),
+        &format!(
+            "Sweep of {} ({} points): {}{why}. Levels: {levels}.",
+            sweep.parameter,
+            sweep.values.len(),
+            sweep.title
+        ),
         (1000, 620),
         &PanelStack(vec![panel]),
     )

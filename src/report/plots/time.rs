@@ -1,24 +1,118 @@
 //! Time histories at the contact (wheel lateral velocity, lateral creepage, lateral force;
-//! baseline against designs, as the paper's Figs 17, 19, 20, 23) and the rail stack
-//! elongation against its limit (Fig 25).
+//! baseline against designs, as the paper's Figs 17, 19, 20, 23) and the rail stack's
+//! stroke against its limit (Fig 25).
+//!
+//! Every trace is shown over one common window: the last stretch of its run of the length
+//! of the shortest trace ([`time_window`]), the steady part the metrics judge. A squeal or
+//! a dither is far too fast to draw as a line at this width (thousands of periods), so each
+//! trace is drawn as its envelope: the band between its minimum and maximum in each pixel
+//! column, translucent, so that a quenched design shows as a thin band inside the
+//! baseline's wide one.
+
+use std::ops::Range;
 
 use plotters::prelude::*;
 
-use super::common::{envelope, max_abs, render, series_colour, si_prefix, Figure, MAX_LINE_POINTS};
-use super::panel::{LineKind, Panel, PanelStack, Series};
+use super::common::{column_envelope, max_abs, render, series_colour, si_prefix, Figure};
+use super::panel::{band_outline, LineKind, Panel, PanelStack, Series};
 use crate::report::data::{ElongationHistory, TimeHistory};
 use crate::report::document::fmt_num;
 use crate::report::ReportError;
 
-/// Scale a series for plotting: multiply by `scale`, decimate.
-fn scaled(time_s: &[f64], values: &[f64], scale: f64) -> Vec<(f64, f64)> {
+/// Pixel columns of the envelope (about the plot area's width).
+const COLUMNS: usize = 760;
+
+/// The common window of several traces: the last `length_s` of each.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeWindow {
+    /// Length of the window, s (that of the shortest trace).
+    pub length_s: f64,
+    /// Per trace: the time subtracted from its samples to put them on the plot's axis.
+    pub offsets_s: Vec<f64>,
+    /// The plot's time axis, s: the absolute times when every trace ends together, else
+    /// the time before each trace's end (`-length_s..0`).
+    pub axis_s: Range<f64>,
+    /// Whether the axis is the absolute time (every trace ends at the same time).
+    pub absolute: bool,
+}
+
+impl TimeWindow {
+    /// The x axis label.
+    pub fn x_desc(&self) -> String {
+        if self.absolute {
+            "time (s)".to_string()
+        } else {
+            "time before the end of each run (s)".to_string()
+        }
+    }
+}
+
+/// The common window of traces with these time axes (s, increasing): the last stretch of
+/// each, of the length of the shortest, on one axis.
+pub fn time_window(times: &[&[f64]]) -> TimeWindow {
+    let ends: Vec<(f64, f64)> = times
+        .iter()
+        .map(|t| {
+            (
+                t.first().copied().unwrap_or(0.0),
+                t.last().copied().unwrap_or(0.0),
+            )
+        })
+        .collect();
+    let length_s = ends
+        .iter()
+        .map(|(a, b)| b - a)
+        .fold(f64::INFINITY, f64::min);
+    let length_s = if length_s.is_finite() && length_s > 0.0 {
+        length_s
+    } else {
+        1.0
+    };
+    let last = ends.iter().map(|e| e.1).fold(f64::NEG_INFINITY, f64::max);
+    let first = ends.iter().map(|e| e.1).fold(f64::INFINITY, f64::min);
+    // Ends within a thousandth of the window count as together (sample rounding).
+    let absolute = ends.is_empty() || last - first <= 1e-3 * length_s;
+    if absolute {
+        let end = if last.is_finite() { last } else { length_s };
+        TimeWindow {
+            length_s,
+            offsets_s: vec![0.0; times.len()],
+            axis_s: (end - length_s)..end,
+            absolute,
+        }
+    } else {
+        TimeWindow {
+            length_s,
+            offsets_s: ends.iter().map(|e| e.1).collect(),
+            axis_s: -length_s..0.0,
+            absolute,
+        }
+    }
+}
+
+/// The band of one trace on the window's axis, its values times `scale`.
+fn band(time_s: &[f64], values: &[f64], offset: f64, scale: f64, axis: &Range<f64>) -> Vec<(f64, f64)> {
+    let t: Vec<f64> = time_s.iter().map(|t| t - offset).collect();
     let y: Vec<f64> = values.iter().map(|v| v * scale).collect();
-    envelope(time_s, &y, MAX_LINE_POINTS)
+    let (upper, lower) = column_envelope(&t, &y, axis, COLUMNS);
+    band_outline(&upper, &lower)
+}
+
+/// The x axis label: the axis and the window, e.g. "time (s): last 200 ms of each run,
+/// min-max band per pixel column".
+fn window_desc(w: &TimeWindow) -> String {
+    format!(
+        "{}: last {} ms of each run, min-max per pixel column",
+        w.x_desc(),
+        fmt_num(w.length_s * 1e3)
+    )
 }
 
 /// Three stacked panels: lateral velocity, lateral creepage, lateral force against time, one
-/// line per history (`baseline` in black).
+/// envelope band per history (`baseline` in black) over one common window.
 pub fn time_histories(histories: &[TimeHistory]) -> Result<Figure, ReportError> {
+    let times: Vec<&[f64]> = histories.iter().map(|h| h.time_s.as_slice()).collect();
+    let window = time_window(&times);
     let panel = |caption: &str, quantity: &str, unit: &str, pick: fn(&TimeHistory) -> &[f64]| {
         let peak = histories
             .iter()
@@ -36,22 +130,23 @@ pub fn time_histories(histories: &[TimeHistory]) -> Result<Figure, ReportError> 
         };
         Panel {
             caption: Some(caption.to_string()),
-            x_desc: "time (s)".to_string(),
+            x_desc: window_desc(&window),
             y_desc,
             series: histories
                 .iter()
+                .zip(&window.offsets_s)
                 .enumerate()
-                .map(|(i, h)| Series {
+                .map(|(i, (h, &offset))| Series {
                     label: h.label.clone(),
                     colour: series_colour(&h.label, i),
-                    points: scaled(&h.time_s, pick(h), scale),
-                    kind: LineKind::Solid,
+                    points: band(&h.time_s, pick(h), offset, scale, &window.axis_s),
+                    kind: LineKind::Band,
                     width: 1,
                 })
                 .collect(),
-            log_x: false,
-            y_floor: None,
             legend: true,
+            x_range: Some(window.axis_s.clone()),
+            ..Default::default()
         }
     };
     let panels = vec![
@@ -68,67 +163,110 @@ pub fn time_histories(histories: &[TimeHistory]) -> Result<Figure, ReportError> 
     ];
     render(
         "time-histories",
-        "Contact time histories",
+        "Contact time histories (envelopes over one common window)",
         (1000, 1300),
         &PanelStack(panels),
     )
 }
 
-/// Stack elongation against time with the ± limit dashed (red), one line per design.
-pub fn elongation(histories: &[ElongationHistory]) -> Result<Figure, ReportError> {
-    let peak = histories
+/// A stack's stroke: its elongation less its mean over the run (the bias's static offset),
+/// mm, and that mean, mm.
+pub fn stroke_mm(h: &ElongationHistory) -> (Vec<f64>, f64) {
+    let finite: Vec<f64> = h
+        .elongation_m
         .iter()
-        .map(|h| max_abs(&h.elongation_m).max(h.limit_m.abs()))
-        .fold(0.0, f64::max);
-    let (scale, prefix) = si_prefix(peak);
+        .copied()
+        .filter(|v| v.is_finite())
+        .collect();
+    let mean = if finite.is_empty() {
+        0.0
+    } else {
+        finite.iter().sum::<f64>() / finite.len() as f64
+    };
+    (
+        h.elongation_m.iter().map(|e| (e - mean) * 1e3).collect(),
+        mean * 1e3,
+    )
+}
+
+/// The stroke each design may use: its limit less the magnitude of its mean offset, mm (the
+/// elongation limit bounds |offset + stroke|).
+pub fn allowed_stroke_mm(h: &ElongationHistory) -> f64 {
+    let (_, mean) = stroke_mm(h);
+    (h.limit_m.abs() * 1e3 - mean.abs()).max(0.0)
+}
+
+/// The stack's stroke (elongation less its mean, the bias offset) against time in mm, one
+/// envelope band per design over one common window, with the stroke its limit allows (the
+/// limit less the offset) dashed red over the whole axis.
+pub fn elongation(histories: &[ElongationHistory]) -> Result<Figure, ReportError> {
+    let times: Vec<&[f64]> = histories.iter().map(|h| h.time_s.as_slice()).collect();
+    let window = time_window(&times);
+    let axis = window.axis_s.clone();
     let mut series: Vec<Series> = histories
         .iter()
+        .zip(&window.offsets_s)
         .enumerate()
-        .map(|(i, h)| Series {
-            label: h.label.clone(),
-            colour: series_colour(&h.label, i),
-            points: scaled(&h.time_s, &h.elongation_m, scale),
-            kind: LineKind::Solid,
-            width: 1,
+        .map(|(i, (h, &offset))| {
+            let (stroke, _) = stroke_mm(h);
+            Series {
+                label: h.label.clone(),
+                colour: series_colour(&h.label, i),
+                points: band(&h.time_s, &stroke, offset, 1.0, &axis),
+                kind: LineKind::Band,
+                width: 1,
+            }
         })
         .collect();
     let limit_colour = RGBColor(200, 0, 0);
-    for (i, h) in histories.iter().enumerate() {
-        let (t0, t1) = (
-            h.time_s.first().copied().unwrap_or(0.0),
-            h.time_s.last().copied().unwrap_or(1.0),
-        );
-        let limit = h.limit_m.abs() * scale;
-        // One legend entry for the limit, even with several designs.
-        let same_as_earlier = histories[..i].iter().any(|e| e.limit_m == h.limit_m);
-        if same_as_earlier {
+    let mut drawn: Vec<f64> = Vec::new();
+    for h in histories {
+        let allowed = allowed_stroke_mm(h);
+        // One pair of lines (and one legend entry) per distinct allowance.
+        if drawn.iter().any(|d| (d - allowed).abs() <= 1e-9 * allowed.max(1e-12)) {
             continue;
         }
+        drawn.push(allowed);
         for (sign, label) in [
-            (1.0, format!("limit ±{} {prefix}m", fmt_num(limit))),
+            (
+                1.0,
+                format!(
+                    "allowed ±{} mm (limit ±{} mm)",
+                    fmt_num(allowed),
+                    fmt_num(h.limit_m.abs() * 1e3)
+                ),
+            ),
             (-1.0, String::new()),
         ] {
             series.push(Series {
                 label,
                 colour: limit_colour,
-                points: vec![(t0, sign * limit), (t1, sign * limit)],
+                points: vec![(axis.start, sign * allowed), (axis.end, sign * allowed)],
                 kind: LineKind::Dashed,
                 width: 2,
             });
         }
     }
+    let mut offsets: Vec<String> = histories
+        .iter()
+        .map(|h| format!("{} mm", fmt_num(stroke_mm(h).1)))
+        .collect();
+    offsets.dedup();
     let panel = Panel {
-        caption: Some("rail stack elongation and its limit".to_string()),
-        x_desc: "time (s)".to_string(),
-        y_desc: format!("elongation ({prefix}m)"),
+        caption: Some(format!(
+            "rail stack stroke (mean offset removed: {})",
+            offsets.join(", ")
+        )),
+        x_desc: window_desc(&window),
+        y_desc: "stroke: elongation less its mean (mm)".to_string(),
         series,
-        log_x: false,
-        y_floor: None,
         legend: true,
+        x_range: Some(axis),
+        ..Default::default()
     };
     render(
         "elongation",
-        "Stack elongation against its limit",
+        "Stack stroke against the stroke its elongation limit allows",
         (1000, 620),
         &PanelStack(vec![panel]),
     )
