@@ -25,6 +25,7 @@ mod problem_fuzz;
 mod radiation;
 mod report;
 mod report_first_screen;
+mod report_plots;
 mod robust_design;
 mod run_outputs;
 mod run_reliability;

@@ -43,6 +43,7 @@ pub mod progress;
 mod record;
 pub mod sensitivity;
 pub mod single_file;
+pub mod sweep_plan;
 pub mod validation;
 pub mod warnings;
 pub mod wav;
@@ -198,7 +199,11 @@ pub fn render_figures(data: &ReportData) -> Result<Vec<Figure>, ReportError> {
         )?);
     }
     if !data.spectra.is_empty() {
-        figures.push(plots::spectra(&data.spectra)?);
+        figures.push(plots::spectra(
+            &data.spectra,
+            &data.spectrum_receiver,
+            &data.headline_labels,
+        )?);
     }
     if !data.time_histories.is_empty() {
         figures.push(plots::time_histories(&data.time_histories)?);

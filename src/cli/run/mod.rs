@@ -282,18 +282,6 @@ fn execute(
             None => phases.end(Phase::Designs, PhaseState::Skipped),
         }
     }
-    let mut sweeps = Vec::new();
-    if args.no_sweeps {
-        phases.not_requested(Phase::Sweeps);
-    } else if phases.begin(Phase::Sweeps, "the sweeps...") {
-        match studies::sweeps(&model, &interrupt) {
-            Ok(s) => {
-                sweeps = s;
-                phases.end(Phase::Sweeps, PhaseState::Done);
-            }
-            Err(_) => phases.end(Phase::Sweeps, PhaseState::Skipped),
-        }
-    }
 
     let mut data = ReportData {
         problem_name: loaded.problem.name.clone(),
@@ -305,7 +293,7 @@ fn execute(
             &result,
             &dither_opt::report::data::headline_labels(&loaded.problem),
         ),
-        sweeps,
+        spectrum_receiver: from_run::spectrum_receiver(&model),
         // Present only for a robust design (the plain judgement attaches none).
         robust_baseline: no_control.details.robust.clone(),
         ..Default::default()
@@ -345,6 +333,18 @@ fn execute(
         .map(|(_, s)| (s.label.clone(), s.outcome.design))
         .collect();
     data.quench_ranking = from_run::quench_ranking(&result);
+    // The sweeps go through the designs chosen above (or the ranking's best).
+    if args.no_sweeps {
+        phases.not_requested(Phase::Sweeps);
+    } else if phases.begin(Phase::Sweeps, "the sweeps...") {
+        match studies::sweeps(&model, &data, &interrupt) {
+            Ok(s) => {
+                data.sweeps = s;
+                phases.end(Phase::Sweeps, PhaseState::Done);
+            }
+            Err(_) => phases.end(Phase::Sweeps, PhaseState::Skipped),
+        }
+    }
     if args.sensitivity.no_sensitivity {
         phases.not_requested(Phase::Sensitivity);
         phases.not_requested(Phase::Margins);
