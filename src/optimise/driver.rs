@@ -186,6 +186,9 @@ pub struct Progress {
     pub front_size: u64,
     /// Hypervolume of the merged front.
     pub hypervolume: f64,
+    /// The best feasible design so far: the lowest first objective on the front, with its
+    /// second objective; `None` before any feasible evaluation.
+    pub best_objectives: Option<[f64; 2]>,
 }
 
 /// Boxed progress callback (e.g. one that moves an indicatif bar).
@@ -204,6 +207,7 @@ impl ProgressObserver {
 
     fn report(&mut self, kv: &KV) {
         let uint = |k: &str| kv.get(k).and_then(|v| v.get_uint()).unwrap_or(0);
+        let float = |k: &str| kv.get(k).and_then(|v| v.get_float());
         let progress = Progress {
             batch: uint("batch"),
             evaluations: uint("evaluations"),
@@ -212,6 +216,9 @@ impl ProgressObserver {
                 .get("hypervolume")
                 .and_then(|v| v.get_float())
                 .unwrap_or(0.0),
+            best_objectives: float("best_objective_1")
+                .zip(float("best_objective_2"))
+                .map(|(a, b)| [a, b]),
         };
         (self.callback)(&progress);
     }

@@ -50,10 +50,11 @@ impl Progress {
         self.bar.position()
     }
 
-    /// Show the best feasible design so far.
-    pub fn set_best(&self, peak_spl_db: f64, total_spl_db: f64) {
+    /// Show the best feasible design so far: its two headline levels, dB, under `labels`.
+    pub fn set_best(&self, labels: &[String; 2], levels_db: [f64; 2]) {
         self.bar.set_message(format!(
-            "best: peak {peak_spl_db:.1} dB, total {total_spl_db:.1} dB"
+            "best so far: {} {:.1} dB, {} {:.1} dB",
+            labels[0], levels_db[0], labels[1], levels_db[1]
         ));
     }
 

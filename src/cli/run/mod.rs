@@ -204,6 +204,8 @@ fn execute(
     }
     let progress = Progress::new(budget as u64, quiet);
     let bar = progress.bar().clone();
+    let shown = progress.clone();
+    let labels = dither_opt::report::data::headline_labels(&loaded.problem);
     let verbose = cx.verbose;
     let options = RunOptions {
         settings,
@@ -214,6 +216,9 @@ fn execute(
         }),
         progress: Some(Box::new(move |p: &optimise::Progress| {
             bar.set_position(p.evaluations);
+            if let Some(levels) = p.best_objectives {
+                shown.set_best(&labels, levels);
+            }
             if verbose > 0 {
                 bar.suspend(|| {
                     eprintln!(

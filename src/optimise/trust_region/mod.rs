@@ -525,6 +525,18 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
             (last.map_or(0, |h| h.front_size) as u64).into(),
         );
         kv.insert("hypervolume", last.map_or(0.0, |h| h.hypervolume).into());
+        // The best feasible design so far: the front's lowest first objective, with its
+        // second, for a progress bar to show what the search has reached.
+        let best = self
+            .front(None)
+            .into_iter()
+            .map(|i| &self.log[i].1.objectives)
+            .filter(|o| o.len() >= 2)
+            .min_by(|a, b| a[0].total_cmp(&b[0]));
+        if let Some(o) = best {
+            kv.insert("best_objective_1", o[0].into());
+            kv.insert("best_objective_2", o[1].into());
+        }
         kv
     }
 
