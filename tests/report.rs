@@ -475,7 +475,7 @@ fn quiet_progress_is_hidden() {
     let p = Progress::new(100, true);
     assert!(p.is_hidden());
     p.inc(3);
-    p.set_best(85.0, 95.0);
+    p.set_best(&["peak SPL".into(), "total SPL (A)".into()], [85.0, 95.0]);
     assert_eq!(p.position(), 3);
     p.finish("done");
 }

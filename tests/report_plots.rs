@@ -18,11 +18,7 @@ use dither_opt::sensitivity::{
     Factor, FactorKind, FactorRow, Objective, Outcome, Recommended, SensitivityStudy, Subject,
 };
 
-#[path = "report/fixtures.rs"]
-#[allow(dead_code)]
-mod fixtures;
-
-use fixtures::{full_data, history, pareto_points, KNEE};
+use super::report::fixtures::{full_data, history, pareto_points, KNEE};
 
 /// A history over `[start, start + length]` s, sampled at 20 kHz.
 fn history_over(label: &str, start: f64, length: f64) -> TimeHistory {

@@ -276,8 +276,16 @@ mod tests {
     #[test]
     fn the_bands_hold_exactly_the_frequencies_counted_as_tone() {
         let sine = DitherBand::tone(1716.0);
-        let bands = sine.bands_in([50.0, 5000.0], 16.6);
-        assert_eq!(bands.len(), 2, "1716 and 3432 Hz below 5 kHz: {bands:?}");
+        // The third harmonic's band, 5148 Hz +- 2.9 % (a 24th of an octave), starts at 4997 Hz: to 5 kHz it is
+        // clipped to the range, to 4.9 kHz it is out.
+        let clipped = sine.bands_in([50.0, 5000.0], 16.6);
+        assert_eq!(clipped.len(), 3, "{clipped:?}");
+        assert!(
+            clipped[2][0] < 5000.0 && clipped[2][1] == 5000.0,
+            "{clipped:?}"
+        );
+        let bands = sine.bands_in([50.0, 4900.0], 16.6);
+        assert_eq!(bands.len(), 2, "1716 and 3432 Hz below 4.9 kHz: {bands:?}");
         for [lo, hi] in bands {
             let inside = 0.5 * (lo + hi);
             assert!(sine.harmonic_holding(inside, 16.6).is_some());

@@ -19,12 +19,12 @@ pub(super) fn audio_blocks(data: &ReportData, out: &mut Vec<Block>) {
          at half of full scale. Each file is the pressure at the receiver over the steady part \
          of the run, once the sound of the whole wheel face has arrived, resampled from the \
          simulation rate with a windowed-sinc low-pass and looped to the pass-by time (at \
-         least 3 s): the loop points are at matching phase, joined by a crossfade of up to {} \
-         (at most a third of the steady signal) with raised-cosine windows of equal gain.",
+         least 3 s): the loop points are at matching phase, joined by a crossfade of up to \
+         {:.0} ms (at most a third of the steady signal) with raised-cosine windows of equal gain.",
         a.sample_rate_hz,
         fmt_num(a.gain_per_pa),
         fmt_num(1.0 / a.gain_per_pa),
-        format!("{:.0} ms", 1e3 * a.crossfade_s),
+        1e3 * a.crossfade_s,
     )));
     out.push(Block::Table {
         headers: [

@@ -309,7 +309,7 @@ fn comparison(data: &ReportData, designs: &[&DesignSummary]) -> Block {
             Box::new(|d| hw(d, &|h| with_unit(h.reactive_power_va, "VA"))),
         ),
         (
-            "stack elongation".into(),
+            "peak stack elongation (bias offset + stroke)".into(),
             dash(),
             Box::new(|d| {
                 hw(d, &|h| match (h.elongation_peak_m, h.elongation_limit_m) {

@@ -150,7 +150,8 @@ pub fn sweep_values(range: [f64; 2], through: f64, points: usize) -> Vec<f64> {
     }
     // Work in a coordinate where the spacing is even: log for a positive range.
     let log = lo > 0.0;
-    let (to, from): (fn(f64) -> f64, fn(f64) -> f64) = if log {
+    type Map = fn(f64) -> f64;
+    let (to, from): (Map, Map) = if log {
         (f64::ln, f64::exp)
     } else {
         (|v| v, |v| v)

@@ -208,6 +208,9 @@ pub fn envelope(x: &[f64], y: &[f64], max_points: usize) -> Vec<(f64, f64)> {
     out
 }
 
+/// A polyline in data coordinates, (x, y) per vertex.
+pub type Polyline = Vec<(f64, f64)>;
+
 /// The band a series fills when drawn at `columns` pixel columns over `range`: each
 /// column's minimum and maximum, as (upper edge, lower edge) at the column centres
 /// (columns without a finite sample are skipped). An oscillation too fast to draw as a line
@@ -217,7 +220,7 @@ pub fn column_envelope(
     y: &[f64],
     range: &Range<f64>,
     columns: usize,
-) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+) -> (Polyline, Polyline) {
     let columns = columns.max(1);
     let span = range.end - range.start;
     let mut cells = vec![(f64::INFINITY, f64::NEG_INFINITY); columns];
