@@ -40,6 +40,8 @@ pub mod pareto;
 
 pub mod sensitivity;
 
+pub mod study;
+
 pub mod report;
 
 // Shared by every phase of a run: the stop request of Ctrl-C.

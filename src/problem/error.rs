@@ -80,6 +80,25 @@ pub enum ProblemError {
         /// What was found.
         found: String,
     },
+    /// A variant of a study (`dither-opt study`) is not a problem the loader accepts, or
+    /// its row is malformed: located at the row of the study file or table (the key's
+    /// line and column where the error is about a key the row sets, the row's otherwise).
+    #[error(
+        "{location}: variant `{}`: {}: {}",
+        elide_echoes(.variant, FIELD_CHARS),
+        elide_echoes(.field, FIELD_CHARS),
+        elide_echoes(.message, PART_CHARS)
+    )]
+    Variant {
+        /// Where the row, or its key, is.
+        location: Location,
+        /// The variant's name.
+        variant: String,
+        /// Dotted path of the key concerned (`operating.speed_kmh`).
+        field: String,
+        /// What was expected and what was found.
+        message: String,
+    },
 }
 
 impl ProblemError {
@@ -87,7 +106,9 @@ impl ProblemError {
     pub fn field(&self) -> Option<&str> {
         match self {
             ProblemError::Io { .. } => None,
-            ProblemError::Syntax { field, .. } | ProblemError::Invalid { field, .. } => Some(field),
+            ProblemError::Syntax { field, .. }
+            | ProblemError::Invalid { field, .. }
+            | ProblemError::Variant { field, .. } => Some(field),
         }
     }
 }

@@ -29,6 +29,7 @@ pub mod radiation;
 pub mod receptance_file;
 pub mod robust;
 pub mod simulation;
+pub mod study;
 pub mod track;
 pub mod uncertain;
 pub mod wheel;

@@ -138,7 +138,7 @@ fn err(line: usize, column: usize, message: impl Into<String>) -> ModalFileError
 }
 
 /// Splits a line into (1-based column, trimmed field) pairs.
-fn fields(text: &str) -> Vec<(usize, &str)> {
+pub(super) fn fields(text: &str) -> Vec<(usize, &str)> {
     let mut out = Vec::new();
     let mut start = 0;
     for part in text.split(',') {

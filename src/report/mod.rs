@@ -40,6 +40,7 @@ pub mod progress;
 mod record;
 pub mod sensitivity;
 pub mod single_file;
+pub mod study;
 pub mod validation;
 pub mod wav;
 

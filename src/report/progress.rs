@@ -18,12 +18,19 @@ pub struct Progress {
 impl Progress {
     /// A bar for `total_evaluations`; hidden if `quiet` or stderr is not a terminal.
     pub fn new(total_evaluations: u64, quiet: bool) -> Self {
+        Self::counting(total_evaluations, "evaluations", quiet)
+    }
+
+    /// A bar for `total` things named `unit` (`variants`); hidden if `quiet` or stderr is
+    /// not a terminal.
+    pub fn counting(total: u64, unit: &str, quiet: bool) -> Self {
         if quiet || !std::io::stderr().is_terminal() {
             return Self::hidden();
         }
-        let bar = ProgressBar::new(total_evaluations);
-        let style =
-            ProgressStyle::with_template(TEMPLATE).unwrap_or_else(|_| ProgressStyle::default_bar());
+        let bar = ProgressBar::new(total);
+        let template = TEMPLATE.replace("evaluations", unit);
+        let style = ProgressStyle::with_template(&template)
+            .unwrap_or_else(|_| ProgressStyle::default_bar());
         bar.set_style(style);
         Self { bar }
     }

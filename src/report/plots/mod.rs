@@ -7,6 +7,7 @@ pub mod convergence;
 pub mod panel;
 pub mod pareto;
 pub mod spectrum;
+pub mod study;
 pub mod sweep;
 pub mod time;
 
@@ -14,5 +15,6 @@ pub use common::Figure;
 pub use convergence::convergence;
 pub use pareto::{pareto_compare, pareto_front, FrontRun};
 pub use spectrum::spectra;
+pub use study::study_designs;
 pub use sweep::{sweep, tornado, tornado_panels};
 pub use time::{elongation, time_histories};
