@@ -34,6 +34,7 @@ mod run;
 mod sensitivity;
 mod simulate;
 mod stability;
+mod study;
 mod track;
 mod validate;
 
@@ -84,6 +85,12 @@ enum Command {
     ///
     /// Example: `dither-opt sensitivity --designs results/paper-r220-freight --out sens`
     Sensitivity(sensitivity::Args),
+    /// A network study: the variants of a base problem (curves, vehicles, conditions) run
+    /// on this machine or as a Slurm job array, each into its own result folder, and merged
+    /// into one table and summary report (`study status DIR`, `study merge DIR`).
+    ///
+    /// Example: `dither-opt study problems/study-network-example.toml --jobs 2`
+    Study(study::Args),
     /// Put two runs' fronts and recommended designs side by side (one plot, one table).
     ///
     /// Example: `dither-opt compare results/run-a results/run-b --out results/a-vs-b`
@@ -196,6 +203,7 @@ pub fn main() -> ExitCode {
         Command::Validate(args) => validate::run(args),
         Command::Sensitivity(args) => sensitivity::run(args, cli.quiet),
         Command::Report(args) => report::run_report(args),
+        Command::Study(args) => study::run(args, cli.quiet),
         Command::Compare(args) => report::run_compare(args),
         Command::Stability(args) => stability::run(args),
         Command::Contact(args) => contact::run(args),

@@ -196,9 +196,13 @@ pub fn read_variant_result(
             })
         })
         .collect();
-    let actuators = problem
-        .design
-        .actuators
+    // No list: the search chose among the whole catalogue.
+    let names = if problem.design.actuators.is_empty() {
+        problem.actuators.names()
+    } else {
+        problem.design.actuators.clone()
+    };
+    let actuators = names
         .iter()
         .map(|name| {
             let kind = problem

@@ -506,7 +506,7 @@ fn locate_in_row(
             location: origin.clone(),
             variant: variant.to_string(),
             field,
-            message: format!("{message} (a value of the base problem, with this variant's)"),
+            message: format!("{message} (a value of the base problem, with this row's changes)"),
         },
     }
 }
