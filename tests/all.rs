@@ -32,6 +32,7 @@ mod sim_convergence;
 mod sim_reference;
 mod stack_rod;
 mod stack_row;
+mod study;
 mod track_case_study;
 mod track_fit;
 mod track_problem;

@@ -22,7 +22,7 @@ use dither_opt::optimise::{RunOptions, Settings};
 use dither_opt::report::output::OutputDir;
 use dither_opt::report::{OutputLock, ReportError};
 
-mod fixture;
+pub mod fixture;
 
 use fixture::{
     assert_no_writer_left, copy_of_full_run, dead_pid, dither_opt, edit, exit_code, json, names,

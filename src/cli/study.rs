@@ -34,21 +34,65 @@ pub struct Args {
     /// Submit the unfinished variants to Slurm as one job array instead.
     #[arg(long)]
     slurm: bool,
-    /// Slurm partition (default: the cluster's).
-    #[arg(long, requires = "slurm")]
+    /// Slurm partition, or a comma-separated list (default: the cluster's).
+    #[arg(long, requires = "slurm", value_parser = partition_name)]
     partition: Option<String>,
-    /// Slurm time limit of each variant (`2:00:00`).
-    #[arg(long, requires = "slurm")]
+    /// Slurm time limit of each variant (`90`, `2:00:00`, `1-12:00:00`; default the
+    /// partition's).
+    #[arg(long, requires = "slurm", value_parser = time_limit)]
     time: Option<String>,
     /// CPUs of each variant's task (its run's threads).
-    #[arg(long, requires = "slurm", default_value_t = 1)]
+    #[arg(long, requires = "slurm", default_value_t = 1,
+          value_parser = clap::value_parser!(u32).range(1..))]
     cpus_per_task: u32,
-    /// At most this many variants at once on the cluster.
-    #[arg(long, requires = "slurm")]
-    max_concurrent: Option<u32>,
+    /// At most this many variants at once on the cluster (the `%N` of `--array`).
+    #[arg(long, requires = "slurm", default_value_t = DEFAULT_MAX_CONCURRENT,
+          value_parser = clap::value_parser!(u32).range(1..))]
+    max_concurrent: u32,
     /// Write the files and print the sbatch command instead of submitting.
     #[arg(long, requires = "slurm")]
     dry_run: bool,
+}
+
+/// The default `--max-concurrent`: a share of a cluster, not the whole queue at once.
+const DEFAULT_MAX_CONCURRENT: u32 = 16;
+
+/// A Slurm partition name or list, as `--partition` takes it: it is written into the job
+/// script, so only the characters of partition names.
+fn partition_name(text: &str) -> Result<String, String> {
+    let plain = !text.is_empty()
+        && text
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.' | ','));
+    if plain {
+        Ok(text.to_string())
+    } else {
+        Err(
+            "expected a partition name (letters, digits, `-`, `_`, `.`; `,` between \
+             several)"
+                .into(),
+        )
+    }
+}
+
+/// A Slurm time limit as `--time` takes it: minutes, `MM:SS`, `HH:MM:SS`, `D-HH`,
+/// `D-HH:MM` or `D-HH:MM:SS`.
+fn time_limit(text: &str) -> Result<String, String> {
+    let number = |p: &str| !p.is_empty() && p.chars().all(|c| c.is_ascii_digit());
+    let (days, clock) = match text.split_once('-') {
+        Some((days, clock)) => (Some(days), clock),
+        None => (None, text),
+    };
+    let parts: Vec<&str> = clock.split(':').collect();
+    if days.is_none_or(number) && parts.len() <= 3 && parts.iter().all(|p| number(p)) {
+        Ok(text.to_string())
+    } else {
+        Err(
+            "expected a Slurm time limit: minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or \
+             D-HH:MM:SS"
+                .into(),
+        )
+    }
 }
 
 #[derive(Debug, clap::Subcommand)]
@@ -123,7 +167,7 @@ fn start(args: &Args, path: &Path, quiet: bool) -> Result<(), CliError> {
             partition: args.partition.clone(),
             time: args.time.clone(),
             cpus_per_task: args.cpus_per_task,
-            max_concurrent: args.max_concurrent,
+            max_concurrent: Some(args.max_concurrent),
         };
         let script = slurm::script(&plan, &study.name, &exe, &options);
         files::write_slurm_files(&dir, &script, &slurm::list(&plan)).map_err(report_error)?;

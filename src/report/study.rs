@@ -347,7 +347,8 @@ fn document(s: &StudySummary, figure: Option<(&str, &str)>) -> Document {
 }
 
 /// Writes the merged table (`study.csv`, `study.json`) and the summary report
-/// (`study.html`, self-contained, the plot inlined as SVG) into the study's output dir.
+/// (`study.html`, self-contained, the plot inlined as SVG; the plot also as
+/// `study-designs.svg` and `.png`) into the study's output dir.
 /// The files depend on the summary alone: the same results give the same files.
 pub fn write_summary(dir: &Path, s: &StudySummary) -> Result<Vec<PathBuf>, ReportError> {
     let designs = s.rows.iter().any(|r| r.recommendation != NO_CONTROL);
@@ -361,6 +362,10 @@ pub fn write_summary(dir: &Path, s: &StudySummary) -> Result<Vec<PathBuf>, Repor
         figure.as_ref().map(|f| (f.name.as_str(), f.title.as_str())),
     );
     let mut out = OutputDir::create(dir)?;
+    if let Some(f) = &figure {
+        out.write(&format!("{}.svg", f.name), f.svg.as_bytes())?;
+        out.write(&format!("{}.png", f.name), &f.png)?;
+    }
     out.write(SUMMARY_CSV, summary_csv(s).as_bytes())?;
     out.write_json(SUMMARY_JSON, s)?;
     out.write(
