@@ -27,7 +27,7 @@ use super::run_reliability::fixture::{INTERRUPTED, PROBLEM};
 /// The variants in study order and the speed (km/h) each runs at.
 const VARIANTS: [(&str, f64); 4] = [
     ("nominal", 45.0),
-    ("fast", 60.0),
+    ("robust", 45.0),
     ("slow", 30.0),
     ("hard", 45.0),
 ];
@@ -43,9 +43,10 @@ sensitivity = false
 [[variant]]
 name = "nominal"
 
+# Judged over two conditions: the merged table's robustness.
 [[variant]]
-name = "fast"
-set = { "operating.speed_kmh" = 60.0 }
+name = "robust"
+set = { "robust.statistic" = "worst", "robust.include_nominal" = true, "robust.uncertain.scenarios" = 1, "robust.uncertain.shear_strength_factor" = [1.0, 1.1] }
 "#;
 
 const ROWS: &str = "name,operating.speed_kmh,contact.friction.rail_shear_strength\n\
@@ -88,12 +89,11 @@ fn study(args: &[&str]) -> Output {
         .expect("dither-opt runs")
 }
 
-/// The local study, run once: its output dir and how long it took.
-static LOCAL: LazyLock<(PathBuf, Duration)> = LazyLock::new(|| {
-    let started = Instant::now();
+/// The local study, run once: its output dir.
+static LOCAL: LazyLock<PathBuf> = LazyLock::new(|| {
     let o = study(&["study.toml", "--out", "local", "--jobs", "2"]);
     assert!(o.status.success(), "local study: {}", stderr(&o));
-    (STUDY_DIR.join("local"), started.elapsed())
+    STUDY_DIR.join("local")
 });
 
 /// A CSV file as rows of named cells.
@@ -137,7 +137,7 @@ fn snapshot(dir: &Path) -> BTreeMap<String, (Vec<u8>, SystemTime)> {
 
 #[test]
 fn a_local_study_runs_every_variant_and_merges_their_results() {
-    let (dir, _) = &*LOCAL;
+    let dir = &*LOCAL;
     let record = json(&dir.join("variants.json"));
     let rows = csv_rows(&dir.join("study.csv"));
     assert_eq!(
@@ -159,9 +159,19 @@ fn a_local_study_runs_every_variant_and_merges_their_results() {
         let row = &rows[i];
         assert_eq!(row["variant"], *name);
         assert_eq!(row["problem_sha256"], hash);
+        // No control as the front is judged against it: over the conditions where robust.
         let data = json(&dir.join(name).join("report-data.json"));
-        let peak = data["baseline"]["peak_spl_db"].as_f64().expect("baseline");
-        let total = data["baseline"]["total_spl_db"].as_f64().expect("baseline");
+        let baseline = match &data["robust_baseline"] {
+            serde_json::Value::Null => &data["baseline"],
+            robust => robust,
+        };
+        assert_eq!(
+            *name == "robust",
+            baseline == &data["robust_baseline"],
+            "{name}"
+        );
+        let peak = baseline["peak_spl_db"].as_f64().expect("baseline");
+        let total = baseline["total_spl_db"].as_f64().expect("baseline");
         assert_eq!(
             row["baseline_peak_db"].parse::<f64>().ok(),
             Some(peak),
@@ -206,6 +216,17 @@ fn a_local_study_runs_every_variant_and_merges_their_results() {
                 assert_eq!(figure("effort_va"), effort, "{name}");
                 let reduction = peak - e["objectives"][0].as_f64().unwrap_or(peak);
                 assert_eq!(figure("reduction_db"), Some(reduction), "{name}");
+                // The robustness: in how many of the conditions the design quenches.
+                let conditions = e["details"]["robust"]["conditions"].as_array();
+                let count = |key: &str| row[key].parse::<usize>().ok();
+                assert_eq!(count("conditions"), conditions.map(Vec::len), "{name}");
+                let quenched = conditions.map(|c| {
+                    c.iter()
+                        .filter(|c| c["squeals"] == serde_json::Value::Bool(false))
+                        .count()
+                });
+                assert_eq!(count("quenched"), quenched, "{name}");
+                assert_eq!(*name == "robust", quenched.is_some(), "{name}");
             }
             None => {
                 assert_eq!(row["recommendation"], "no control", "{name}");
@@ -218,8 +239,13 @@ fn a_local_study_runs_every_variant_and_merges_their_results() {
         rows.iter().any(|r| r["recommendation"] == "design"),
         "no variant has a design quieter than no control: {rows:?}"
     );
-    // The speeds change the no-control levels: the rows are not one variant four times.
-    assert_ne!(rows[1]["baseline_peak_db"], rows[2]["baseline_peak_db"]);
+    // Each row's changes move no control's levels: the rows are not one variant four times.
+    let levels: BTreeSet<&String> = rows.iter().map(|r| &r["baseline_peak_db"]).collect();
+    assert_eq!(levels.len(), rows.len(), "{rows:?}");
+    assert_eq!(
+        rows[1]["conditions"], "2",
+        "the robust variant's design: {rows:?}"
+    );
     let html = fs::read_to_string(dir.join("study.html")).expect("study.html");
     assert!(
         html.contains("every variant finished"),
@@ -229,29 +255,51 @@ fn a_local_study_runs_every_variant_and_merges_their_results() {
     assert!(html.contains("<svg"), "the plot of the recommended designs");
 }
 
+/// A copy of the local study's result folders (their files) in `dest`, study files aside.
+fn copy_of_local_results(dest: &Path) {
+    let local = &*LOCAL;
+    for (name, _) in VARIANTS {
+        fs::create_dir_all(dest.join(name)).expect("dest");
+        for entry in fs::read_dir(local.join(name)).expect("result folder") {
+            let path = entry.expect("entry").path();
+            if path.is_file() {
+                let to = dest.join(name).join(path.file_name().expect("a name"));
+                fs::copy(&path, to).expect("copy");
+            }
+        }
+    }
+}
+
 #[test]
 fn a_finished_variant_is_not_run_again() {
-    let (dir, first_run) = &*LOCAL;
-    let results: Vec<_> = VARIANTS
+    let dir = STUDY_DIR.join("again");
+    copy_of_local_results(&dir);
+    let before: Vec<_> = VARIANTS
         .iter()
         .map(|(name, _)| snapshot(&dir.join(name)))
         .collect();
-    let merged = fs::read(dir.join("study.csv")).expect("study.csv");
-    let merged_json = fs::read(dir.join("study.json")).expect("study.json");
-    let started = Instant::now();
-    let o = study(&["study.toml", "--out", "local", "--jobs", "2"]);
-    let again = started.elapsed();
+    let o = study(&["study.toml", "--out", "again", "--jobs", "2"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(
-        again < *first_run / 2,
-        "second call {again:?}, first {first_run:?}: variants were run again"
-    );
-    for ((name, _), before) in VARIANTS.iter().zip(&results) {
+    // Not a byte, not a modification time: no variant ran.
+    for ((name, _), before) in VARIANTS.iter().zip(&before) {
         assert_eq!(&snapshot(&dir.join(name)), before, "{name} changed");
     }
-    // Identical results merge into identical files.
-    assert_eq!(fs::read(dir.join("study.csv")).expect("csv"), merged);
-    assert_eq!(fs::read(dir.join("study.json")).expect("json"), merged_json);
+    // The same results merge into the same files.
+    let local = &*LOCAL;
+    assert_same_merge(&dir, local);
+    // A variant whose problem changed is run again: its run is of another problem.
+    let record = json(&dir.join("variants.json"));
+    let hash = record["variants"][3]["problem_sha256"]
+        .as_str()
+        .expect("hash");
+    let run_json = dir.join("hard/run.json");
+    let text = fs::read_to_string(&run_json).expect("run.json");
+    fs::write(&run_json, text.replace(hash, &"0".repeat(64))).expect("edited");
+    let listing = status("again");
+    assert!(
+        listing.contains("hard\tunfinished: its run.json is of another problem"),
+        "{listing}"
+    );
 }
 
 /// `study status DIR`'s listing.
@@ -263,7 +311,7 @@ fn status(dir: &str) -> String {
 
 #[test]
 fn a_ctrl_c_keeps_the_finished_variants_and_the_next_call_runs_the_others() {
-    let (local, _) = &*LOCAL;
+    let local = &*LOCAL;
     let dir = STUDY_DIR.join("interrupted");
     let mut child = dither_opt()
         .current_dir(&*STUDY_DIR)
@@ -413,7 +461,7 @@ fn a_study_on_slurm_gives_the_figures_of_the_local_one() {
     assert!(listing.contains("4 of 4 variants"), "{listing}");
     let o = study(&["merge", "slurm"]);
     assert!(o.status.success(), "merge: {}", stderr(&o));
-    let (local, _) = &*LOCAL;
+    let local = &*LOCAL;
     assert_same_merge(&dir, local);
     // Again: nothing to submit.
     let o = study(&["study.toml", "--out", "slurm", "--slurm"]);

@@ -283,6 +283,7 @@ fn document(s: &StudySummary, figure: Option<(&str, &str)>) -> Document {
         text: "Recommended designs".into(),
     });
     let headers = [
+        "#",
         "variant",
         "actuator",
         "kind",
@@ -298,11 +299,17 @@ fn document(s: &StudySummary, figure: Option<(&str, &str)>) -> Document {
     ]
     .map(String::from)
     .to_vec();
+    // The variant's number: the plot's axis where the names do not fit under it.
+    let mut variants: Vec<&str> = Vec::new();
     let rows = s
         .rows
         .iter()
         .map(|r| {
+            if !variants.contains(&r.variant.as_str()) {
+                variants.push(&r.variant);
+            }
             vec![
+                variants.len().to_string(),
                 r.variant.clone(),
                 r.actuator.clone(),
                 r.kind.clone(),

@@ -18,8 +18,6 @@ pub enum LineKind {
     Dashed,
     /// Solid line with a dot at each point (sweeps).
     Markers,
-    /// A dot at each point, no line (points that are not a curve).
-    Dots,
 }
 
 /// One line of a panel.
@@ -120,8 +118,6 @@ macro_rules! draw_body {
                     chart
                         .draw_series(pts.into_iter().map(|p| Circle::new(p, 4, colour.filled())))?
                 }
-                LineKind::Dots => chart
-                    .draw_series(pts.into_iter().map(|p| Circle::new(p, 6, colour.filled())))?,
             };
             if !s.label.is_empty() {
                 drawn.label(s.label.as_str()).legend(move |(x, y)| {
@@ -174,10 +170,7 @@ impl Panel {
             })
         } else {
             // Dots at the ends of a marked line need room; a time series fills the axis.
-            let has_markers = self
-                .series
-                .iter()
-                .any(|s| matches!(s.kind, LineKind::Markers | LineKind::Dots));
+            let has_markers = self.series.iter().any(|s| s.kind == LineKind::Markers);
             let x_range = padded_range(xs(), if has_markers { 0.03 } else { 0.0 });
             let x_span = x_range.end - x_range.start;
             draw_body!(self, area, x_range, y_range, &|v: &f64| tick_label(
