@@ -6,6 +6,7 @@
 //! otherwise; `cargo test --release <module>::` runs one of them.
 
 mod actuator;
+mod audio;
 mod case_study_front;
 mod case_study_regression;
 mod case_study_squeal;
@@ -23,6 +24,8 @@ mod problem_errors;
 mod problem_fuzz;
 mod radiation;
 mod report;
+mod report_first_screen;
+mod report_plots;
 mod robust_design;
 mod run_outputs;
 mod run_reliability;

@@ -15,7 +15,7 @@ use dither_opt::report::{
 
 // Synthetic data, kept beside this file (not a test crate of its own).
 #[path = "report/fixtures.rs"]
-mod fixtures;
+pub mod fixtures;
 
 use fixtures::{full_data, sine, KNEE};
 
@@ -52,8 +52,9 @@ fn every_figure_is_valid_svg_and_png_with_axis_labels() {
         (
             "pareto",
             &[
-                "peak SPL (dB re 20 µPa)",
-                "total SPL (dB re 20 µPa)",
+                "peak SPL, unweighted, dB re 20 µPa",
+                "total SPL, unweighted, dB re 20 µPa",
+                "reactive",
                 "knee",
                 "no control",
                 "wheel patches",
@@ -61,13 +62,17 @@ fn every_figure_is_valid_svg_and_png_with_axis_labels() {
         ),
         (
             "spectra",
-            &["frequency (Hz)", "SPL (dB re 20 µPa)", "one-third-octave"],
+            &[
+                "frequency (Hz)",
+                "SPL, unweighted (dB re 20 µPa)",
+                "one-third-octave",
+            ],
         ),
         (
             "time-histories",
             &["time (s)", "velocity (mm/s)", "creepage (-)", "force (kN)"],
         ),
-        ("elongation", &["time (s)", "elongation (µm)", "limit"]),
+        ("elongation", &["time (s)", "stroke", "(mm)", "limit"]),
         ("sweep-0-V0", &["V0 (V)", "peak SPL", "total SPL"]),
         ("sweep-1-f0", &["f0 (Hz)"]),
         ("convergence", &["evaluations", "hypervolume (dB²)"]),
@@ -198,10 +203,18 @@ fn report_is_self_contained_names_designs_and_round_trips() {
     assert!(html.contains("is near the stack elongation limit"));
     // The provenance says what stopped the search.
     assert!(md.contains("| search stopped by | convergence: the hypervolume changed"));
-    // Every figure the Markdown references exists beside it.
+    // Every figure the Markdown references exists beside it, every contents link has its heading.
     for part in md.split("](").skip(1) {
-        let file = &part[..part.find(')').expect("link end")];
-        assert!(dir.join(file).is_file(), "md references missing {file}");
+        let target = &part[..part.find(')').expect("link end")];
+        // The contents links point at headings, which the HTML anchors alike.
+        if let Some(anchor) = target.strip_prefix('#') {
+            assert!(
+                html.contains(&format!("id=\"{anchor}\"")),
+                "contents link to no heading: {target}"
+            );
+        } else {
+            assert!(dir.join(target).is_file(), "md references missing {target}");
+        }
     }
 
     // The evaluated designs as CSV: a header and one row per point.
@@ -313,8 +326,8 @@ fn wav_files_read_back_with_rate_and_common_gain() {
     };
     let base = read("baseline.wav");
     let knee = read("rail-stacks-10.wav");
-    // 20 000 samples at 100 kHz = 0.2 s → 9600 samples at 48 kHz.
-    assert_eq!(base.len(), 9600);
+    // The fixture's pass-by time, 3.5 s, at 48 kHz (the 0.2 s steady signal looped).
+    assert_eq!(base.len(), 168_000);
     let peak = |s: &[f32]| s.iter().fold(0.0f32, |m, v| m.max(v.abs())) as f64;
     // Loudest file at the target peak; the quieter keeps its 1:10 ratio (one common gain).
     assert!(

@@ -11,6 +11,7 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use super::decision::{Decision, HardwareFigures};
 use super::output::RunRecord;
 
 /// Everything a report shows. Build it field by field; `Default` gives an empty report.
@@ -32,10 +33,23 @@ pub struct ReportData {
     pub designs: Vec<DesignSummary>,
     /// Which design is recommended for which purpose (names refer to `designs`).
     pub recommended: Vec<Recommendation>,
+    /// The answer of the run for the first screen: the design to build (or none), the
+    /// runner-up of the other kind of actuator.
+    #[serde(default)]
+    pub decision: Option<Decision>,
+    /// What the model leaves out or fixes by choice, in the words of the first screen.
+    #[serde(default)]
+    pub limitations: Vec<String>,
     /// Every evaluated design as a point of the objective plane (front and dominated ones).
     pub pareto: Vec<ParetoPoint>,
     /// SPL spectra: the baseline (label `baseline`) and selected designs.
     pub spectra: Vec<SpectrumSeries>,
+    /// Where and how the spectra are taken (receiver, weighting, tone), e.g. "fixed
+    /// receiver 7.5 m from the track centre line, 1.2 m above the rail head; unweighted;
+    /// dither tone included": the spectrum plot says it, since the headline levels may be
+    /// another receiver's (the pass-by).
+    #[serde(default)]
+    pub spectrum_receiver: String,
     /// Time histories at the contact: the baseline and selected designs.
     pub time_histories: Vec<TimeHistory>,
     /// Rail stack elongation over time, against its limit (designs with stacks only).
@@ -182,6 +196,21 @@ impl LimitMargin {
         }
     }
 
+    /// The margin in the unit the report shows it in: lengths in metres (a stack's
+    /// elongation, some micrometres) as millimetres, everything else as it is.
+    pub fn for_display(&self) -> LimitMargin {
+        if self.unit == "m" {
+            LimitMargin {
+                unit: "mm".into(),
+                value: self.value * 1e3,
+                limit_value: self.limit_value * 1e3,
+                ..self.clone()
+            }
+        } else {
+            self.clone()
+        }
+    }
+
     /// Margin as a fraction of the limit's magnitude; `None` for a zero limit (no scale).
     pub fn relative_margin(&self) -> Option<f64> {
         (self.limit_value != 0.0).then(|| self.margin() / self.limit_value.abs())
@@ -222,6 +251,9 @@ pub struct DesignSummary {
     /// passing position's figures.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub row: Option<crate::actuator::row::RowFigures>,
+    /// What the design asks of its hardware and amplifier, against the limits.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hardware: Option<HardwareFigures>,
 }
 
 /// The purpose a design is recommended for.
@@ -306,6 +338,10 @@ pub struct SpectrumSeries {
     pub spl_db: Vec<f64>,
     /// One-third-octave band levels (may be empty).
     pub third_octave: Vec<BandLevel>,
+    /// The bands of the dither's own tone (f0 and its harmonics) as the metrics leave them
+    /// out (`metrics::DitherBand::bands_in`): (lower, upper) edge in Hz; empty without dither.
+    #[serde(default)]
+    pub tone_bands_hz: Vec<[f64; 2]>,
 }
 
 /// Contact time histories of one run (as in the paper's Figs 17, 19, 20, 23).
@@ -357,6 +393,21 @@ pub struct Sweep {
     pub total_spl_db: Vec<f64>,
     /// Plot the parameter on a log axis (useful for f0).
     pub log_axis: bool,
+    /// The design the sweep goes through: its name and its value of the swept parameter
+    /// (one of `values`); `None` for a sweep through no evaluated design.
+    #[serde(default)]
+    pub through: Option<SweepThrough>,
+}
+
+/// The design a [`Sweep`] goes through.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepThrough {
+    /// Name of the design (as in the tables).
+    pub design: String,
+    /// Why this design: `recommended (knee of the front)`, `best of rail-stack`, ...
+    pub reason: String,
+    /// The design's value of the swept parameter, in the sweep's unit.
+    pub value: f64,
 }
 
 /// Levels where a failed evaluation has none: stored as `null` (JSON has no NaN), read
@@ -380,10 +431,16 @@ mod levels_or_null {
 pub struct Convergence {
     /// Evaluations done (increasing).
     pub evaluations: Vec<u64>,
-    /// Hypervolume of the feasible front against `reference_point` (dB²).
+    /// Hypervolume of the feasible front against `reference_point`, in `unit`.
     pub hypervolume: Vec<f64>,
-    /// Reference point (peak, total) in dB.
-    pub reference_point: (f64, f64),
+    /// The whole reference point, one value per objective, in the objectives' units.
+    pub reference_point: Vec<f64>,
+    /// The objectives with their units, e.g. `pass-by L_pAFmax (dB)`, in order.
+    #[serde(default)]
+    pub objectives: Vec<String>,
+    /// Unit of the hypervolume: the product of the objectives' units, e.g. `dB² VA`.
+    #[serde(default)]
+    pub unit: String,
 }
 
 /// A one-at-a-time sensitivity table for one objective.
@@ -432,8 +489,12 @@ pub struct PressureSignal {
     pub label: String,
     /// Sample rate of `pressure_pa` (Hz): the simulation's output rate.
     pub sample_rate_hz: f64,
-    /// Sound pressure (Pa).
+    /// Sound pressure (Pa): the steady part of the run, once the whole wheel face is heard.
     pub pressure_pa: Vec<f64>,
+    /// The listener's pass-by time T_p (s), where the run has one: the file lasts as long
+    /// (at least [`crate::report::wav::MIN_DURATION_S`]).
+    #[serde(default)]
+    pub passby_time_s: Option<f64>,
 }
 
 /// What the audio writer did.
@@ -441,8 +502,14 @@ pub struct PressureSignal {
 pub struct AudioSummary {
     /// WAV sample rate (Hz).
     pub sample_rate_hz: u32,
-    /// Common gain (full scale per pascal): sample = gain × pressure.
+    /// Common gain (full scale per pascal): sample = gain × pressure; set so that the
+    /// loudest steady signal peaks at [`crate::report::wav::TARGET_PEAK`].
     pub gain_per_pa: f64,
+    /// The longest crossfade at a seam of the steady loops (s): [`crate::report::wav::CROSSFADE_S`]
+    /// or a third of the steady signal if that is shorter (per file in
+    /// [`AudioFile::crossfade_s`]).
+    #[serde(default)]
+    pub crossfade_s: f64,
     /// File names written, with the label they belong to and their peak pressure (Pa).
     pub files: Vec<AudioFile>,
 }
@@ -454,8 +521,28 @@ pub struct AudioFile {
     pub label: String,
     /// File name in the output dir.
     pub file: String,
-    /// Peak |pressure| after resampling (Pa).
+    /// Peak |pressure| of the steady loop written (Pa): the file's peak over the gain.
     pub peak_pa: f64,
+    /// RMS pressure of the steady loop (Pa).
+    #[serde(default)]
+    pub rms_pa: f64,
+    /// Duration of the file (s).
+    #[serde(default)]
+    pub duration_s: f64,
+    /// Length of the steady signal the loop is made of (s).
+    #[serde(default)]
+    pub steady_s: f64,
+    /// Period of the loop (s): the steady signal repeats every `loop_s`; zero when the
+    /// steady signal is as long as the file (no loop).
+    #[serde(default)]
+    pub loop_s: f64,
+    /// Crossfade at each seam (s).
+    #[serde(default)]
+    pub crossfade_s: f64,
+    /// Correlation coefficient of the two stretches crossfaded at the seam (1: the loop
+    /// points are at the same phase).
+    #[serde(default)]
+    pub seam_correlation: f64,
 }
 
 /// Provenance of a run.
@@ -472,7 +559,7 @@ pub struct Provenance {
     pub stop_reason: Option<String>,
 }
 
-/// Kind of warning, for grouping.
+/// Kind of warning, for grouping; each has a [`Severity`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum WarningKind {
@@ -480,10 +567,75 @@ pub enum WarningKind {
     Calibrated,
     /// A table was evaluated outside its range.
     Extrapolated,
-    /// A design is close to (or beyond) a limit.
+    /// A design is close to a limit.
     NearLimit,
-    /// Anything else.
+    /// A design is beyond a limit.
+    LimitViolated,
+    /// A recommendation changes within an input's plausible range (the sensitivity study).
+    Flip,
+    /// A recommended design is not quieter than no control.
+    NoGain,
+    /// Input data that contradict each other (a datasheet figure the device cannot reach).
+    InputData,
+    /// The run was cut short: the report holds the completed phases only.
+    Interrupted,
+    /// A choice of the model stated for the reader (modes left out, ...).
     Other,
+}
+
+/// How much a warning matters to the decision.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Severity {
+    /// A figure of the answer is wrong or incomplete as it stands: a limit violated, a run
+    /// cut short.
+    Serious,
+    /// The answer may not hold: near a limit, a recommendation that flips, a table
+    /// extrapolated, contradictory data, a design that gains nothing.
+    Caution,
+    /// A stated choice or calibration, for the reader to know.
+    Note,
+}
+
+impl Severity {
+    /// The word the report prints.
+    pub fn word(self) -> &'static str {
+        match self {
+            Severity::Serious => "serious",
+            Severity::Caution => "caution",
+            Severity::Note => "note",
+        }
+    }
+}
+
+impl WarningKind {
+    /// The severity of a warning of this kind.
+    pub fn severity(self) -> Severity {
+        match self {
+            WarningKind::LimitViolated | WarningKind::Interrupted => Severity::Serious,
+            WarningKind::NearLimit
+            | WarningKind::Flip
+            | WarningKind::Extrapolated
+            | WarningKind::NoGain
+            | WarningKind::InputData => Severity::Caution,
+            WarningKind::Calibrated | WarningKind::Other => Severity::Note,
+        }
+    }
+
+    /// The kind as the report prints it.
+    pub fn word(self) -> &'static str {
+        match self {
+            WarningKind::Calibrated => "calibrated",
+            WarningKind::Extrapolated => "extrapolated",
+            WarningKind::NearLimit => "near a limit",
+            WarningKind::LimitViolated => "limit violated",
+            WarningKind::Flip => "recommendation flips",
+            WarningKind::NoGain => "no gain",
+            WarningKind::InputData => "input data",
+            WarningKind::Interrupted => "run cut short",
+            WarningKind::Other => "model",
+        }
+    }
 }
 
 /// A warning shown in the report.
@@ -497,6 +649,26 @@ pub struct Warning {
 
 fn default_headline_labels() -> [String; 2] {
     ["peak SPL".to_string(), "total SPL".to_string()]
+}
+
+/// An axis label for a headline level: its name with its weighting and unit, e.g.
+/// "pass-by L_pAFmax, dB(A) re 20 µPa" or "peak SPL, unweighted, dB re 20 µPa".
+pub fn headline_axis(label: &str) -> String {
+    let a_weighted = label.contains("L_pA") || label.ends_with("(A)");
+    let name = label
+        .trim_end_matches(" (A)")
+        .trim_end_matches(" (Z)")
+        .to_string();
+    if a_weighted {
+        let how = if name.contains("L_pA") {
+            ""
+        } else {
+            ", A-weighted"
+        };
+        format!("{name}{how}, dB(A) re 20 µPa")
+    } else {
+        format!("{name}, unweighted, dB re 20 µPa")
+    }
 }
 
 /// The names of the headline levels of a problem (`[listener] headline`).

@@ -8,8 +8,9 @@ use crate::sim::stability::StabilityReport;
 use crate::sim::SimOutput;
 
 use super::data::{
-    BandLevel, Convergence, DesignSummary, Eigenvalue, LimitKind, LimitMargin, ModeId, ParetoPoint,
-    PressureSignal, Quantity, QuenchRank, SpectrumSeries, SquealPrediction, TimeHistory,
+    BandLevel, Convergence, DesignSummary, Eigenvalue, HardwareFigures, LimitKind, LimitMargin,
+    ModeId, ParetoPoint, PressureSignal, Quantity, QuenchRank, SpectrumSeries, SquealPrediction,
+    TimeHistory,
 };
 
 /// Largest number of points of a stored spectrum or time history.
@@ -22,7 +23,8 @@ pub struct Simulated {
     pub label: String,
     /// The run.
     pub output: SimOutput,
-    /// Pressure at the receiver over the analysis window, Pa.
+    /// Pressure at the receiver over the analysis window once the whole wheel face is heard
+    /// (the start-up of the retarded-time sum left out: [`Model::run`]), Pa.
     pub pressure: Vec<f64>,
     /// The outcome.
     pub outcome: DesignOutcome,
@@ -70,12 +72,28 @@ pub fn spectrum_series(model: &Model, sim: &Simulated) -> Option<SpectrumSeries>
             l.push(levels[k]);
         }
     }
+    let tone_bands_hz = model
+        .dither_band(&model.driven(&sim.outcome.design))
+        .map(|d| d.bands_in(model.metrics.band_hz, spectrum.line_guard_hz()))
+        .unwrap_or_default();
     Some(SpectrumSeries {
         label: sim.label.clone(),
         frequency_hz: f,
         spl_db: l,
         third_octave: thirds(metrics),
+        tone_bands_hz,
     })
+}
+
+/// What the spectra of [`spectrum_series`] are: the fixed receiver's pressure, unweighted,
+/// the dither tone included (for [`super::data::ReportData::spectrum_receiver`]).
+pub fn spectrum_receiver(model: &Model) -> String {
+    let r = &model.loaded.problem.radiation;
+    format!(
+        "fixed receiver {} m from the track centre line, {} m above the rail head, {} m \
+         along the track from the wheel; unweighted; dither tone included",
+        r.lateral_distance, r.receiver_height, r.along_track_offset
+    )
 }
 
 fn thirds(m: &AcousticMetrics) -> Vec<BandLevel> {
@@ -103,6 +121,11 @@ pub fn pressure_signal(sim: &Simulated) -> PressureSignal {
         label: sim.label.clone(),
         sample_rate_hz: sim.output.sample_rate,
         pressure_pa: sim.pressure.clone(),
+        passby_time_s: sim
+            .outcome
+            .listener
+            .as_ref()
+            .map(|l| l.passby.passby_time_s),
     }
 }
 
@@ -142,7 +165,7 @@ pub fn squeal_prediction(
 }
 
 /// A design's summary with its margins to every limit.
-pub fn design_summary(_model: &Model, name: &str, o: &DesignOutcome) -> DesignSummary {
+pub fn design_summary(model: &Model, name: &str, o: &DesignOutcome) -> DesignSummary {
     let (peak, total) = o.headline.map_or((f64::NAN, f64::NAN), |h| (h[0], h[1]));
     let margins = o
         .limits
@@ -177,7 +200,33 @@ pub fn design_summary(_model: &Model, name: &str, o: &DesignOutcome) -> DesignSu
         robust: None,
         dither_tone: o.metrics.as_ref().and_then(|m| m.dither_tone),
         row: o.row.clone(),
+        hardware: hardware_figures(model, o),
     }
+}
+
+/// The hardware figures of a design with an actuator (none for no control).
+fn hardware_figures(model: &Model, o: &DesignOutcome) -> Option<HardwareFigures> {
+    let entry = model.actuators.get(o.design.actuator?)?;
+    let l = o.limits.as_ref()?;
+    let stack = match &entry.actuator {
+        crate::actuator::Actuator::RailStack(s) => Some(s),
+        crate::actuator::Actuator::WheelPatches(_) => None,
+    };
+    Some(HardwareFigures {
+        actuator_kind: entry.actuator.kind_name().into(),
+        drive_kind: entry.actuator.drive_kind_name().into(),
+        voltage_peak_v: l.voltage_peak,
+        voltage_min_v: l.voltage_min,
+        voltage_range_v: l.voltage_range,
+        peak_current_a: l.peak_current,
+        current_limit_a: stack.and_then(|s| s.max_current),
+        reactive_power_va: l.reactive_power,
+        capacitance_f: l.capacitance,
+        elongation_peak_m: l.elongation_peak,
+        elongation_limit_m: l.elongation_limit,
+        temperature_rise_k: l.temperature_rise,
+        temperature_rise_limit_k: stack.map(|s| s.max_temperature_rise),
+    })
 }
 
 /// A design's summary as the search judged it: with `[robust]`, the peak and total SPL are
@@ -296,8 +345,28 @@ fn tone(e: &Evaluation<DesignOutcome>) -> Option<crate::metrics::DitherToneFigur
 }
 
 /// Hypervolume over evaluations.
-pub fn convergence(result: &RunResult<DesignOutcome>) -> Option<Convergence> {
+pub fn convergence(
+    result: &RunResult<DesignOutcome>,
+    headline_labels: &[String; 2],
+) -> Option<Convergence> {
     let reference = result.reference_point.as_ref()?;
+    // The objectives in the search's order: the two headline levels, then the effort.
+    let named = [
+        (format!("{} (dB)", headline_labels[0]), "dB"),
+        (format!("{} (dB)", headline_labels[1]), "dB"),
+        ("reactive power (VA)".to_string(), "VA"),
+    ];
+    let used = &named[..reference.len().min(named.len())];
+    let levels = used.iter().filter(|(_, u)| *u == "dB").count();
+    let mut unit = match levels {
+        0 => String::new(),
+        1 => "dB".to_string(),
+        2 => "dB²".to_string(),
+        n => format!("dB^{n}"),
+    };
+    if used.iter().any(|(_, u)| *u == "VA") {
+        unit.push_str(" VA");
+    }
     Some(Convergence {
         evaluations: result
             .hypervolume_history
@@ -309,6 +378,8 @@ pub fn convergence(result: &RunResult<DesignOutcome>) -> Option<Convergence> {
             .iter()
             .map(|h| h.hypervolume)
             .collect(),
-        reference_point: (reference[0], reference[1]),
+        reference_point: reference.clone(),
+        objectives: used.iter().map(|(n, _)| n.clone()).collect(),
+        unit: unit.trim().to_string(),
     })
 }

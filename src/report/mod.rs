@@ -24,11 +24,14 @@
 
 use std::path::{Path, PathBuf};
 
+mod audio_block;
 pub mod compare;
 pub mod csv;
 pub mod data;
+pub mod decision;
 mod design_blocks;
 pub mod document;
+pub mod first_screen;
 pub mod font;
 pub mod from_run;
 pub mod html;
@@ -41,7 +44,9 @@ mod record;
 pub mod sensitivity;
 pub mod single_file;
 pub mod study;
+pub mod sweep_plan;
 pub mod validation;
+pub mod warnings;
 pub mod wav;
 
 pub use compare::{compare, write_comparison, Comparison};
@@ -195,7 +200,11 @@ pub fn render_figures(data: &ReportData) -> Result<Vec<Figure>, ReportError> {
         )?);
     }
     if !data.spectra.is_empty() {
-        figures.push(plots::spectra(&data.spectra)?);
+        figures.push(plots::spectra(
+            &data.spectra,
+            &data.spectrum_receiver,
+            &data.headline_labels,
+        )?);
     }
     if !data.time_histories.is_empty() {
         figures.push(plots::time_histories(&data.time_histories)?);
