@@ -43,6 +43,7 @@ pub mod progress;
 mod record;
 pub mod sensitivity;
 pub mod single_file;
+pub mod study;
 pub mod sweep_plan;
 pub mod validation;
 pub mod warnings;
