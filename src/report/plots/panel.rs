@@ -22,6 +22,9 @@ pub enum LineKind {
     /// A filled band: the points are its outline (the upper edge left to right, then the
     /// lower edge right to left), as [`band_outline`] makes it.
     Band,
+    /// The upper and lower edges of a band (points as for [`LineKind::Band`]) as two lines
+    /// without fill: bands of several traces that overlap all stay visible.
+    Envelope,
 }
 
 /// The outline of the band between `lower` and `upper` (same x values, increasing) for
@@ -238,6 +241,12 @@ macro_rules! draw_body {
                         outline.push(first);
                     }
                     chart.draw_series(LineSeries::new(outline, colour.stroke_width(1)))?;
+                }
+                LineKind::Envelope => {
+                    let (upper, lower) = pts.split_at(pts.len() / 2);
+                    for edge in [upper, lower] {
+                        chart.draw_series(LineSeries::new(edge.to_vec(), style))?;
+                    }
                 }
             }
         }

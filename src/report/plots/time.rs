@@ -19,8 +19,23 @@ use crate::report::data::{ElongationHistory, TimeHistory};
 use crate::report::document::fmt_num;
 use crate::report::ReportError;
 
-/// Pixel columns of the envelope (about the plot area's width).
+/// Pixel columns of the plot area (about its width): the envelope's bins are no narrower.
 const COLUMNS: usize = 760;
+
+/// Length of each envelope bin, s: longer than a period of any wheel mode that squeals
+/// (above 200 Hz), so that each bin holds a whole cycle and the envelope is the amplitude
+/// (drawn at the plot's width the waveform itself is a solid block).
+const ENVELOPE_BIN_S: f64 = 5e-3;
+
+/// Bins of the envelope over `axis`: [`ENVELOPE_BIN_S`] each, at most [`COLUMNS`].
+fn envelope_bins(axis: &Range<f64>) -> usize {
+    let bins = ((axis.end - axis.start) / ENVELOPE_BIN_S).round();
+    if bins.is_finite() {
+        (bins as usize).clamp(1, COLUMNS)
+    } else {
+        1
+    }
+}
 
 /// The common window of several traces: the last `length_s` of each.
 #[derive(Debug, Clone, PartialEq)]
@@ -100,16 +115,24 @@ fn band(
 ) -> Vec<(f64, f64)> {
     let t: Vec<f64> = time_s.iter().map(|t| t - offset).collect();
     let y: Vec<f64> = values.iter().map(|v| v * scale).collect();
-    let (upper, lower) = column_envelope(&t, &y, axis, COLUMNS);
+    let (upper, lower) = column_envelope(&t, &y, axis, envelope_bins(axis));
     band_outline(&upper, &lower)
 }
 
-/// The x axis label: the axis and the window, e.g. "time (s): last 200 ms of each run,
-/// min-max band per pixel column".
+/// The x axis label: the axis and the envelope's bin, e.g. "time (s); min-max per 5 ms".
 fn window_desc(w: &TimeWindow) -> String {
     format!(
-        "{}: last {} ms of each run, min-max per pixel column",
+        "{}; min-max per {} ms",
         w.x_desc(),
+        fmt_num(ENVELOPE_BIN_S * 1e3)
+    )
+}
+
+/// A panel's caption with the window's length, e.g. "lateral creepage, last 200 ms of each
+/// run".
+fn window_caption(caption: &str, w: &TimeWindow) -> String {
+    format!(
+        "{caption}, last {} ms of each run",
         fmt_num(w.length_s * 1e3)
     )
 }
@@ -135,7 +158,7 @@ pub fn time_histories(histories: &[TimeHistory]) -> Result<Figure, ReportError> 
             format!("{quantity} ({prefix}{unit})")
         };
         Panel {
-            caption: Some(caption.to_string()),
+            caption: Some(window_caption(caption, &window)),
             x_desc: window_desc(&window),
             y_desc,
             series: histories
@@ -146,8 +169,8 @@ pub fn time_histories(histories: &[TimeHistory]) -> Result<Figure, ReportError> 
                     label: h.label.clone(),
                     colour: series_colour(&h.label, i),
                     points: band(&h.time_s, pick(h), offset, scale, &window.axis_s),
-                    kind: LineKind::Band,
-                    width: 1,
+                    kind: LineKind::Envelope,
+                    width: 2,
                 })
                 .collect(),
             legend: true,
@@ -219,8 +242,8 @@ pub fn elongation(histories: &[ElongationHistory]) -> Result<Figure, ReportError
                 label: h.label.clone(),
                 colour: series_colour(&h.label, i),
                 points: band(&h.time_s, &stroke, offset, 1.0, &axis),
-                kind: LineKind::Band,
-                width: 1,
+                kind: LineKind::Envelope,
+                width: 2,
             }
         })
         .collect();
