@@ -5,6 +5,7 @@
 
 use super::data::{DesignSummary, ReportData, Warning};
 use super::document::{capitalised, fmt_db, h, p, variables_text, with_unit, Block};
+use crate::model::listen::ListenerFigures;
 
 /// Title of the first section.
 pub const ANSWER_HEADING: &str = "The answer";
@@ -157,6 +158,17 @@ fn drive_phrase(d: &DesignSummary) -> String {
     }
 }
 
+/// A design's listener figures, or no control's (`None`).
+fn listener_figures<'a>(
+    data: &'a ReportData,
+    design: Option<&'a DesignSummary>,
+) -> Option<&'a ListenerFigures> {
+    match design {
+        Some(d) => d.listener.as_ref(),
+        None => data.baseline.as_ref().and_then(|b| b.listener.as_ref()),
+    }
+}
+
 /// The table of no control beside the designs shown: the listener's levels, the drive and
 /// the hardware against each limit.
 fn comparison(data: &ReportData, designs: &[&DesignSummary]) -> Block {
@@ -173,11 +185,7 @@ fn comparison(data: &ReportData, designs: &[&DesignSummary]) -> Block {
         }
     };
     let nominal = |d: Option<&DesignSummary>| {
-        let l = match d {
-            Some(d) => d.listener.as_ref(),
-            None => data.baseline.as_ref().and_then(|b| b.listener.as_ref()),
-        };
-        l.map_or_else(dash, |l| {
+        listener_figures(data, d).map_or_else(dash, |l| {
             format!(
                 "{} / {}",
                 fmt_db(l.passby.l_pafmax_db),
@@ -186,11 +194,8 @@ fn comparison(data: &ReportData, designs: &[&DesignSummary]) -> Block {
         })
     };
     let over_background = |d: Option<&DesignSummary>| {
-        let l = match d {
-            Some(d) => d.listener.as_ref(),
-            None => data.baseline.as_ref().and_then(|b| b.listener.as_ref()),
-        };
-        l.and_then(|l| l.squeal_over_background_db)
+        listener_figures(data, d)
+            .and_then(|l| l.squeal_over_background_db)
             .map_or_else(dash, |x| format!("{x:+.1} dB"))
     };
     let tone = |d: &DesignSummary| {

@@ -357,12 +357,10 @@ pub fn convergence(
         ("reactive power (VA)".to_string(), "VA"),
     ];
     let used = &named[..reference.len().min(named.len())];
-    let levels = used.iter().filter(|(_, u)| *u == "dB").count();
-    let mut unit = match levels {
+    let mut unit = match used.iter().filter(|(_, u)| *u == "dB").count() {
         0 => String::new(),
         1 => "dB".to_string(),
-        2 => "dB²".to_string(),
-        n => format!("dB^{n}"),
+        _ => "dB²".to_string(),
     };
     if used.iter().any(|(_, u)| *u == "VA") {
         unit.push_str(" VA");

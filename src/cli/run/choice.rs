@@ -18,12 +18,11 @@ pub(super) struct Answer {
 }
 
 impl Answer {
-    /// Every index named, in order, without repeats.
+    /// Every index named: the recommended design, the runner-up, the candidates.
     pub fn indices(&self) -> Vec<usize> {
         let mut out: Vec<usize> = self.recommended.map(|r| r.0).into_iter().collect();
         out.extend(self.runner_up);
         out.extend(self.candidates.iter().copied());
-        out.dedup();
         out
     }
 }
@@ -115,18 +114,15 @@ pub(super) fn answer(model: &Model, result: &RunResult<DesignOutcome>) -> Answer
     kinds.sort_unstable();
     kinds.dedup();
 
-    let recommended = match result.knee {
-        Some(k) => Some((
-            k,
+    // The knee's role comes first where there is one, else the lowest first level's.
+    let recommended = roles(result).into_iter().find_map(|(role, i)| match role {
+        Role::Knee => Some((
+            i,
             "the knee of the front: the best compromise of the objectives",
         )),
-        None => result
-            .front
-            .iter()
-            .copied()
-            .min_by(|a, b| eval(*a).objectives[0].total_cmp(&eval(*b).objectives[0]))
-            .map(|i| (i, "the front's lowest first headline level")),
-    };
+        Role::LowestPeak => Some((i, "the front's lowest first headline level")),
+        _ => None,
+    });
     match recommended {
         Some((r, basis)) => {
             let own = kind(model, result, r);

@@ -205,7 +205,8 @@ fn execute(
     let progress = Progress::new(budget as u64, quiet);
     let bar = progress.bar().clone();
     let shown = progress.clone();
-    let labels = dither_opt::report::data::headline_labels(&loaded.problem);
+    let headline_labels = dither_opt::report::data::headline_labels(&loaded.problem);
+    let labels = headline_labels.clone();
     let verbose = cx.verbose;
     let options = RunOptions {
         settings,
@@ -294,10 +295,7 @@ fn execute(
         inputs: studies::inputs(&model),
         baseline: from_run::squeal_prediction(&model, &baseline, &stability),
         pareto: from_run::pareto_points(&result),
-        convergence: from_run::convergence(
-            &result,
-            &dither_opt::report::data::headline_labels(&loaded.problem),
-        ),
+        convergence: from_run::convergence(&result, &headline_labels),
         spectrum_receiver: from_run::spectrum_receiver(&model),
         // Present only for a robust design (the plain judgement attaches none).
         robust_baseline: no_control.details.robust.clone(),
