@@ -15,6 +15,7 @@ mod effort_objective;
 mod input_refusals;
 mod listener;
 mod metrics;
+mod model_cache;
 mod optimiser_fronts;
 mod optimiser_resolution;
 mod optimiser_run;

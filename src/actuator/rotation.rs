@@ -103,7 +103,7 @@ pub fn partners_excited(
 }
 
 /// One mode's rotating input per volt: `cos * cos(n Omega t) + sin * sin(n Omega t)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RotatingInput {
     /// Index of the mode in the wheel's modal set.
     pub mode: usize,
@@ -116,7 +116,7 @@ pub struct RotatingInput {
 }
 
 /// The rotating patch inputs of a wheel's modal set.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PatchRotation {
     /// Angular speed of the wheel Omega, rad/s (V / r0).
     pub angular_speed: f64,

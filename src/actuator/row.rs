@@ -48,7 +48,7 @@ use crate::track::{
 pub const RAMP_PERIODS: f64 = 10.0;
 
 /// One contact position of a row: the wheel at one place along it.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct RowPosition {
     /// Offset of the contact along the rail from its nominal position, m.
     pub contact_offset: f64,
@@ -84,7 +84,7 @@ pub struct RowDrive {
 }
 
 /// A built stack row with every passing position.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct StackRow {
     /// The positions; the first is the nominal one (offset 0).
     pub positions: Vec<RowPosition>,

@@ -94,7 +94,6 @@ pub struct StackSet {
     pub drive: DriveInput,
     /// The stack as a distributed rod (`mechanics = "rod"`, a stack at the contact); `None`:
     /// the massless spring of Eq 21.
-    #[serde(skip)]
     pub rod: Option<StackRod>,
     /// Dielectric loss tangent, dimensionless.
     pub loss_tangent: f64,

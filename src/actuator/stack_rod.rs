@@ -32,7 +32,7 @@ const SINGULAR_FRACTION: f64 = 1e-13;
 const STRESS_SEGMENTS: usize = 512;
 
 /// A piezo multilayer stack as a uniform distributed rod with a (possibly) compliant mount.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StackRod {
     /// Active length L, m.
     pub length: f64,

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+use dither_opt::model::BuildCache;
 use dither_opt::problem::{LoadedProblem, ProblemError};
 
 /// `println!` for a command's output, through [`emit`].
@@ -48,6 +49,11 @@ pub struct Cli {
     /// Print detailed progress (repeat for more).
     #[arg(long, short, global = true, action = clap::ArgAction::Count)]
     pub verbose: u8,
+    /// Build the model afresh and leave the model cache as it is (the cache folder is
+    /// `$DITHER_OPT_CACHE_DIR`, else `$XDG_CACHE_HOME/dither-opt` or `~/.cache/dither-opt`;
+    /// `DITHER_OPT_CACHE_DIR=off` turns it off too).
+    #[arg(long, global = true)]
+    pub no_cache: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -166,13 +172,23 @@ pub fn load(path: Option<&PathBuf>) -> Result<LoadedProblem, CliError> {
     Ok(LoadedProblem::load(path.map(PathBuf::as_path))?)
 }
 
-/// Builds the model of a problem: a malformed data file is bad input (exit 2), any other
-/// failure to build a component is a failure (exit 1).
+/// The model cache of this command and whether to say what it did (set once by [`main`]).
+static MODEL_CACHE: std::sync::OnceLock<(BuildCache, bool)> = std::sync::OnceLock::new();
+
+/// Builds the model of a problem through the model cache: a malformed data file is bad input
+/// (exit 2), any other failure to build a component is a failure (exit 1). A cache read, or
+/// an entry found unusable and rebuilt, is said on standard error (not with `--quiet`).
 pub fn build_model(loaded: &LoadedProblem) -> Result<dither_opt::model::Model, CliError> {
-    dither_opt::model::Model::build(loaded).map_err(|e| match e {
-        dither_opt::model::ModelError::Problem(p) => CliError::Input(p),
-        other => CliError::Failure(other.to_string()),
-    })
+    let (cache, quiet) = MODEL_CACHE.get_or_init(|| (BuildCache::from_environment(), false));
+    let (model, outcome) =
+        dither_opt::model::Model::build_cached(loaded, cache).map_err(|e| match e {
+            dither_opt::model::ModelError::Problem(p) => CliError::Input(p),
+            other => CliError::Failure(other.to_string()),
+        })?;
+    if let Some(line) = outcome.describe().filter(|_| !quiet) {
+        eprintln!("{line}");
+    }
+    Ok(model)
 }
 
 /// Prints a value as pretty JSON on standard output (the `--json` of every command).
@@ -196,6 +212,12 @@ pub fn with_provenance(loaded: &LoadedProblem, mut value: serde_json::Value) -> 
 /// Runs the command line.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    let cache = if cli.no_cache {
+        BuildCache::off()
+    } else {
+        BuildCache::from_environment()
+    };
+    let _ = MODEL_CACHE.set((cache, cli.quiet));
     let result = match &cli.command {
         Command::Check(args) => check::run(args),
         Command::Simulate(args) => simulate::run(args),

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use dither_opt::metrics::{amplitude_to_db, peak, SpectrumAnalyzer};
 use dither_opt::model::{DesignOutcome, DesignPoint, Model};
+use dither_opt::radiation::ModalFarField;
 use dither_opt::report::output::{default_output_dir, OutputDir};
 use dither_opt::report::validation::{markdown, ValidationData, ValidationRow};
 

@@ -128,7 +128,7 @@ fn odd(creepage: f64, law: impl Fn(f64) -> (f64, f64)) -> (f64, f64) {
 /// The paper's law: Vermeulen-Johnson (Eq 10) with the falling rolling-friction coefficient
 /// mu_0 = mu_stat {1 - 0.5 exp(-v_1/s) - 0.5 exp(-v_2/s)} of the slip speed s = |gamma_2 V|
 /// (Eq 11; the paper's v_1 = 0.138 m/s, v_2 = 6.9 m/s).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FallingVermeulenJohnson {
     /// Initial slope c = G C22 a b / N (Eq 12), dimensionless.
     pub initial_slope: f64,
@@ -178,7 +178,7 @@ impl FallingVermeulenJohnson {
 /// Huang's exponential falling law mu_0 = mu_s [(1 - lambda) exp(-kappa |v|) + lambda],
 /// v = gamma_2 V (Z. Y. Huang's curve-squeal model, the paper's "Huang et al. 2007"), used as the saturation level of the Vermeulen-Johnson curve so that the law is
 /// continuous through zero creepage (the bare exponential jumps from -mu_s to mu_s).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct HuangVermeulenJohnson {
     /// Initial slope c = G C22 a b / N (Eq 12), dimensionless.
     pub initial_slope: f64,
@@ -227,7 +227,7 @@ impl HuangVermeulenJohnson {
 
 /// Vermeulen-Johnson with a constant saturation level mu_0 = mu (no falling friction): for
 /// comparison, the slope is never negative.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ConstantVermeulenJohnson {
     /// Initial slope c = G C22 a b / N (Eq 12), dimensionless.
     pub initial_slope: f64,
@@ -270,7 +270,7 @@ impl_law!(ConstantVermeulenJohnson);
 
 /// The friction law chosen in the problem file; dispatches by `match` so that the simulation
 /// can be generic over `F: FrictionLaw` and pick the concrete type once at the top.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum FrictionModel {
     /// The paper's falling law (Eqs 10-12).
     Falling(FallingVermeulenJohnson),

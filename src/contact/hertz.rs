@@ -73,7 +73,7 @@ pub fn contact_modulus(wheel: Elastic, rail: Elastic) -> f64 {
 }
 
 /// The Hertz contact at one normal load.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct HertzPatch {
     /// Semi-axis along rolling (direction 1), a, m.
     pub a: f64,

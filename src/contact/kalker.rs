@@ -15,7 +15,7 @@
 //! end interval is extended as a power law in a/b and the result is flagged.
 
 /// Kalker's coefficients at one a/b and nu.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct KalkerCoefficients {
     /// C11, longitudinal creepage, dimensionless.
     pub c11: f64,

@@ -67,7 +67,7 @@ pub enum ContactError {
 }
 
 /// Something the caller should report: the contact was built, but a value is doubtful.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum ContactWarning {
     /// a/b lies outside Kalker's table (0.1..10): the coefficients are extrapolated.
     KalkerExtrapolated {
@@ -99,7 +99,7 @@ impl fmt::Display for ContactWarning {
 }
 
 /// The contact built at the operating point: plain data, SI units.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Contact {
     /// Hertz patch at the static load: a (rolling), b (lateral), approach, k_H.
     pub patch: HertzPatch,

@@ -11,7 +11,7 @@
 //! clipped silently.
 
 /// Which normal law the simulation uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum NormalLaw {
     /// Linearised Hertz spring about the static load (Eq 7, the paper's choice).
     Linear,
@@ -31,7 +31,7 @@ pub struct NormalForce {
 }
 
 /// The normal spring of the contact, frozen at the static load.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct NormalContact {
     /// The law.
     pub law: NormalLaw,

@@ -73,7 +73,7 @@ impl MetricsError {
 }
 
 /// What to analyse and how.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MetricsSettings {
     /// Analysis band [low, high], Hz (`[radiation] band_hz`). Default [50, 12500] Hz.
     pub band_hz: [f64; 2],

@@ -13,6 +13,7 @@
 //! asks after Eq 15, and the sin(n theta) partners its patches excite), so each
 //! catalogue entry carries its own built body.
 
+mod cache;
 mod coupling;
 mod design_problem;
 mod evaluate;
@@ -20,6 +21,7 @@ pub mod listen;
 mod seeds;
 mod vary;
 
+pub use cache::{cache_key, BuildCache, CacheOutcome, CACHE_DIR_VARIABLE, KEPT_ENTRIES};
 pub use coupling::{track_oscillators, wheel_oscillators};
 pub use design_problem::{DesignProblem, CONSTRAINTS, SEED_AMPLITUDE_FRACTIONS, SEED_FREQUENCIES};
 pub use evaluate::{
@@ -34,7 +36,7 @@ use crate::metrics::MetricsSettings;
 use crate::problem::{LoadedProblem, ProblemError};
 use std::sync::Arc;
 
-use crate::radiation::{BaffledFarField, ModalFarField, ModeFace, RadiationError, Radiator};
+use crate::radiation::{BaffledFarField, ModeFace, RadiationError, Radiator, WheelFarField};
 use crate::sim::stability::StabilityReport;
 use crate::sim::SimSettings;
 use crate::track::{TrackError, TrackModel};
@@ -64,7 +66,7 @@ pub enum ModelError {
 }
 
 /// One catalogue entry with the bodies it modifies.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct ActuatorModel {
     /// The built actuator.
     pub actuator: Actuator,
@@ -75,7 +77,7 @@ pub struct ActuatorModel {
     /// The radiator for this wheel's modes.
     pub radiator: Radiator,
     /// The far field of this wheel's modes (the pass-by's wheel source).
-    pub far_field: Arc<dyn ModalFarField>,
+    pub far_field: Arc<WheelFarField>,
     /// Generalised force per volt on each wheel mode (patches, Eq 16), 1/sqrt(kg) N/V.
     pub wheel_input_per_volt: Vec<f64>,
     /// Lateral force on the rail per volt of AC drive applied at the contact through the
@@ -136,7 +138,7 @@ pub struct Model {
     /// The radiator of the plain wheel.
     pub radiator: Radiator,
     /// The far field of the plain wheel's modes.
-    pub far_field: Arc<dyn ModalFarField>,
+    pub far_field: Arc<WheelFarField>,
     /// The pass-by listener (`[listener]`).
     pub listener: listen::Listener,
     /// The catalogue, in file order.
@@ -308,7 +310,7 @@ fn radiator_for(
 fn far_field_for(
     loaded: &LoadedProblem,
     wheel: &WheelModel,
-) -> Result<Arc<dyn ModalFarField>, RadiationError> {
+) -> Result<Arc<WheelFarField>, RadiationError> {
     let p = &loaded.problem;
     let faces: Vec<ModeFace> = wheel.modes.iter().map(mode_face).collect();
     let members: Vec<_> = wheel.modes.iter().map(|m| m.member).collect();
@@ -322,15 +324,15 @@ fn far_field_for(
     )?;
     match (&wheel.boundary, p.listener.wheel_radiation) {
         (Some(boundary), crate::problem::listener::WheelRadiation::Bem) => Ok(Arc::new(
-            crate::radiation::wheel_bem::WheelBemFarField::new(
+            WheelFarField::Bem(crate::radiation::wheel_bem::WheelBemFarField::new(
                 boundary,
                 &wheel.modes,
                 &p.radiation.air(),
                 &crate::radiation::wheel_bem::WheelBemSettings::default(),
                 baffled,
-            )?,
+            )?),
         )),
-        _ => Ok(Arc::new(baffled)),
+        _ => Ok(Arc::new(WheelFarField::Baffled(baffled))),
     }
 }
 
@@ -349,7 +351,7 @@ struct PatchedBodies {
     /// (added mass, the wheel solved with it).
     wheels: Vec<(crate::wheel::AddedMass, WheelModel)>,
     /// (patched wheel with its partners, its radiator, its far field).
-    radiating: Vec<(WheelModel, Radiator, Arc<dyn ModalFarField>)>,
+    radiating: Vec<(WheelModel, Radiator, Arc<WheelFarField>)>,
 }
 
 /// One catalogue entry with its bodies; `far_field` is the plain wheel's (a stack leaves the
@@ -359,7 +361,7 @@ fn build_actuator(
     loaded: &LoadedProblem,
     actuator: Actuator,
     wheel: &WheelModel,
-    far_field: &Arc<dyn ModalFarField>,
+    far_field: &Arc<WheelFarField>,
     track: &TrackModel,
     modal_text: Option<&str>,
     imported: Option<&crate::problem::receptance_file::ImportedReceptance>,
@@ -473,7 +475,7 @@ pub fn row_actuator(
     row: crate::actuator::StackRow,
     wheel: &WheelModel,
     radiator: Radiator,
-    far_field: Arc<dyn ModalFarField>,
+    far_field: Arc<WheelFarField>,
 ) -> ActuatorModel {
     ActuatorModel {
         actuator,

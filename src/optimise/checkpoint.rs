@@ -1,21 +1,12 @@
 //! The search's checkpoint file: written whole or not at all, and verified before use.
 //!
-//! A checkpoint is written to a temporary file beside its final name and renamed over it
-//! (a rename within one file system is atomic): a run killed while writing leaves the
-//! previous checkpoint, never a truncated one. The file carries its own check:
-//!
-//! | bytes | content |
-//! |---|---|
-//! | 8 | [`MAGIC`] |
-//! | 8 | payload length, little-endian |
-//! | 32 | SHA-256 of the payload |
-//! | rest | the payload: the solver and its state (CBOR, RFC 8949) |
-//!
-//! Reading checks all three; a file that fails any check is refused with
+//! A checkpoint is a [`crate::sealed`] file (magic [`MAGIC`], length, SHA-256, payload;
+//! written to a temporary file and renamed): a run killed while writing leaves the previous
+//! checkpoint, never a truncated one. A file that fails a check is refused with
 //! [`CheckpointError::Corrupt`], naming the file, and is never resumed from. The payload is
-//! CBOR because it is self-describing: the evaluation details leave out empty optional
-//! fields, which a fixed-layout encoding cannot read back, and keep NaN levels, which JSON
-//! cannot hold.
+//! CBOR (RFC 8949) because it is self-describing: the evaluation details leave out empty
+//! optional fields, which a fixed-layout encoding cannot read back, and keep NaN levels,
+//! which JSON cannot hold.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -23,20 +14,15 @@ use std::path::{Path, PathBuf};
 use argmin::core::checkpointing::{Checkpoint, CheckpointingFrequency};
 use serde::de::DeserializeOwned;
 use serde::Serialize;
-use sha2::{Digest, Sha256};
 
 use super::trust_region::{MultiObjectiveTrustRegion, SearchState};
+use crate::sealed::{SealedError, SealedFile};
 
 /// First bytes of every checkpoint file (format 1).
 pub const MAGIC: &[u8; 8] = b"DOCKPT01";
 
 /// Extension of checkpoint files.
 pub const EXTENSION: &str = "arg";
-
-/// Suffix of the temporary file a checkpoint is written to before its rename.
-const TEMPORARY_SUFFIX: &str = ".partial";
-
-const HEADER_LEN: usize = 8 + 8 + 32;
 
 /// Errors of reading or writing a checkpoint; each names the file.
 #[derive(Debug, thiserror::Error)]
@@ -67,100 +53,44 @@ pub enum CheckpointError {
     },
 }
 
+impl From<SealedError> for CheckpointError {
+    fn from(e: SealedError) -> Self {
+        match e {
+            SealedError::Io { path, source } => Self::Io { path, source },
+            SealedError::Corrupt { path, reason } => Self::Corrupt { path, reason },
+        }
+    }
+}
+
 /// One checkpoint file of the search.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CheckpointFile {
-    path: PathBuf,
+    file: SealedFile,
 }
 
 impl CheckpointFile {
     /// The checkpoint `name`.arg in `directory`.
     pub fn new(directory: &Path, name: &str) -> Self {
         Self {
-            path: directory.join(format!("{name}.{EXTENSION}")),
+            file: SealedFile::new(directory.join(format!("{name}.{EXTENSION}")), *MAGIC),
         }
     }
 
     /// The file's path.
     pub fn path(&self) -> &Path {
-        &self.path
+        self.file.path()
     }
 
-    fn temporary(&self) -> PathBuf {
-        let mut name = self.path.clone().into_os_string();
-        name.push(TEMPORARY_SUFFIX);
-        PathBuf::from(name)
-    }
-
-    /// Writes `payload` with its header: to the temporary file, then renamed over the
+    /// Writes `payload` with its header: to a temporary file, then renamed over the
     /// checkpoint.
     pub fn write(&self, payload: &[u8]) -> Result<(), CheckpointError> {
-        let io = |path: &Path| {
-            let path = path.to_path_buf();
-            move |source| CheckpointError::Io { path, source }
-        };
-        if let Some(dir) = self.path.parent() {
-            fs::create_dir_all(dir).map_err(io(dir))?;
-        }
-        let mut bytes = Vec::with_capacity(HEADER_LEN + payload.len());
-        bytes.extend_from_slice(MAGIC);
-        bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-        bytes.extend_from_slice(&Sha256::digest(payload));
-        bytes.extend_from_slice(payload);
-        let temporary = self.temporary();
-        fs::write(&temporary, &bytes).map_err(io(&temporary))?;
-        fs::rename(&temporary, &self.path).map_err(io(&self.path))
+        Ok(self.file.write(payload)?)
     }
 
     /// The verified payload, or `None` when there is no checkpoint.
     pub fn read(&self) -> Result<Option<Vec<u8>>, CheckpointError> {
-        let bytes = match fs::read(&self.path) {
-            Ok(b) => b,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-            Err(source) => {
-                return Err(CheckpointError::Io {
-                    path: self.path.clone(),
-                    source,
-                })
-            }
-        };
-        verify(&self.path, bytes).map(Some)
+        Ok(self.file.read()?)
     }
-
-    /// Removes a temporary file left by a write that did not finish.
-    pub fn remove_partial(&self) {
-        let _ = fs::remove_file(self.temporary());
-    }
-}
-
-/// Checks a checkpoint's header against its payload; returns the payload.
-fn verify(path: &Path, mut bytes: Vec<u8>) -> Result<Vec<u8>, CheckpointError> {
-    let corrupt = |reason: String| CheckpointError::Corrupt {
-        path: path.to_path_buf(),
-        reason,
-    };
-    if bytes.len() < HEADER_LEN || &bytes[..8] != MAGIC {
-        return Err(corrupt(format!(
-            "no checkpoint header ({} bytes; a checkpoint starts with {:?})",
-            bytes.len(),
-            String::from_utf8_lossy(MAGIC)
-        )));
-    }
-    let mut length = [0u8; 8];
-    length.copy_from_slice(&bytes[8..16]);
-    let expected = u64::from_le_bytes(length);
-    let found = (bytes.len() - HEADER_LEN) as u64;
-    if expected != found {
-        return Err(corrupt(format!(
-            "{found} payload bytes where the header promises {expected} (truncated?)"
-        )));
-    }
-    if Sha256::digest(&bytes[HEADER_LEN..]).as_slice() != &bytes[16..HEADER_LEN] {
-        return Err(corrupt(
-            "the payload does not match its SHA-256 (the file was altered)".into(),
-        ));
-    }
-    Ok(bytes.split_off(HEADER_LEN))
 }
 
 /// Verifies every checkpoint file in `directory` (none, or no directory, is fine): a
@@ -183,7 +113,7 @@ pub fn verify_directory(directory: &Path) -> Result<(), CheckpointError> {
                 path: path.clone(),
                 source,
             })?;
-            verify(&path, bytes)?;
+            SealedFile::new(path, *MAGIC).verify(bytes)?;
         }
     }
     Ok(())
@@ -192,18 +122,7 @@ pub fn verify_directory(directory: &Path) -> Result<(), CheckpointError> {
 /// Removes the temporary files of checkpoint writes that did not finish in `directory`
 /// (an abort exits without waiting for one).
 pub fn remove_partials(directory: &Path) {
-    let Ok(entries) = fs::read_dir(directory) else {
-        return;
-    };
-    for entry in entries.flatten() {
-        if entry
-            .file_name()
-            .to_string_lossy()
-            .ends_with(TEMPORARY_SUFFIX)
-        {
-            let _ = fs::remove_file(entry.path());
-        }
-    }
+    crate::sealed::remove_partials(directory)
 }
 
 /// The solver and its state from a checkpoint file, or `None` when there is none.
@@ -219,7 +138,7 @@ where
     ciborium::from_reader(payload.as_slice())
         .map(Some)
         .map_err(|e| CheckpointError::Corrupt {
-            path: file.path.clone(),
+            path: file.path().to_path_buf(),
             reason: format!("the payload does not decode as this search ({e})"),
         })
 }
@@ -248,7 +167,7 @@ where
         let mut payload = Vec::new();
         ciborium::into_writer(&(solver, state), &mut payload).map_err(|e| {
             CheckpointError::Encode {
-                path: self.file.path.clone(),
+                path: self.file.path().to_path_buf(),
                 message: e.to_string(),
             }
         })?;
@@ -278,13 +197,12 @@ mod tests {
         assert_eq!(file.read().expect("none yet"), None);
         file.write(b"payload").expect("write");
         assert_eq!(file.read().expect("read").as_deref(), Some(&b"payload"[..]));
-        assert!(!file.temporary().exists());
         let bytes = fs::read(file.path()).expect("bytes");
         fs::write(file.path(), &bytes[..bytes.len() - 2]).expect("truncate");
         let e = file.read().expect_err("truncated");
         assert!(e.to_string().contains("truncated"), "{e}");
         let mut flipped = bytes.clone();
-        flipped[HEADER_LEN + 1] ^= 0x10;
+        flipped[48 + 1] ^= 0x10;
         fs::write(file.path(), &flipped).expect("flip");
         let e = verify_directory(dir.path()).expect_err("altered");
         assert!(e.to_string().contains("c.arg") && e.to_string().contains("SHA-256"));

@@ -397,7 +397,7 @@ pub fn optimise<E: Evaluator>(
     if let Some(ck) = &checkpoint {
         let k = checkpoint_key(evaluator, &ck.problem_hash, &settings.search)?;
         let f = CheckpointFile::new(&ck.directory, &format!("optimiser-{}", &k[..16]));
-        f.remove_partial();
+        checkpoint::remove_partials(&ck.directory);
         if let Some((s, state)) = checkpoint::load(&f)? {
             solver = s;
             resumed = Some(state);

@@ -150,7 +150,7 @@ pub enum MemoryRule {
 }
 
 /// Where the static friction comes from.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum StaticFriction {
     /// Given directly, dimensionless.
     Given(f64),

@@ -12,8 +12,9 @@ use super::{Complex, RadiationError};
 const MIN_FFT_LEN: usize = 256;
 
 /// Per-mode FIR filters `h_m[j]` (delay `offset + j` samples), kept as spectra of one FFT
-/// block length.
-#[derive(Clone)]
+/// block length. Stored as its spectra ([`StoredFir`]); the FFT plans are made again when read.
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
+#[serde(into = "StoredFir", from = "StoredFir")]
 pub(super) struct ModalFir {
     offset: usize,
     len: usize,
@@ -24,6 +25,43 @@ pub(super) struct ModalFir {
     spectra: Vec<Complex<f64>>,
     forward: Arc<dyn RealToComplex<f64>>,
     inverse: Arc<dyn ComplexToReal<f64>>,
+}
+
+/// What a [`ModalFir`] is stored as: everything but the FFT plans.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct StoredFir {
+    offset: usize,
+    len: usize,
+    fft_len: usize,
+    modes: usize,
+    spectra: Vec<Complex<f64>>,
+}
+
+impl From<ModalFir> for StoredFir {
+    fn from(f: ModalFir) -> Self {
+        Self {
+            offset: f.offset,
+            len: f.len,
+            fft_len: f.fft_len,
+            modes: f.modes,
+            spectra: f.spectra,
+        }
+    }
+}
+
+impl From<StoredFir> for ModalFir {
+    fn from(f: StoredFir) -> Self {
+        let mut planner = RealFftPlanner::<f64>::new();
+        Self {
+            forward: planner.plan_fft_forward(f.fft_len),
+            inverse: planner.plan_fft_inverse(f.fft_len),
+            offset: f.offset,
+            len: f.len,
+            fft_len: f.fft_len,
+            modes: f.modes,
+            spectra: f.spectra,
+        }
+    }
 }
 
 impl fmt::Debug for ModalFir {

@@ -103,7 +103,7 @@ pub fn bessel_j_orders(x: f64, out: &mut [f64]) {
 }
 
 /// One mode's table F(u_j) = ∫ W(r) Jₙ(u_j r) r dr, m³/√kg... (the profile's unit times m²).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 struct ModeTable {
     nodal_diameters: u32,
     member: PairMember,
@@ -112,7 +112,7 @@ struct ModeTable {
 
 /// Far-field coefficients of the baffled face's modes (module doc): per unit modal
 /// acceleration, the pressure far away is `coefficient · e^{−ikR}/R`.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct BaffledFarField {
     air: Air,
     step: f64,

@@ -21,7 +21,7 @@ const SEGMENTS_PER_NODAL_DIAMETER: usize = 8;
 /// and `segments` equal angular steps. Element (i, j) has its centre at the mid radius of
 /// ring i and the angle θⱼ = (j + ½) 2π/segments from the contact point, and the exact area
 /// of its annular sector.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FaceMesh {
     inner_radius: f64,
     outer_radius: f64,

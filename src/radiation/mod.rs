@@ -92,8 +92,45 @@ pub trait ModalFarField: std::fmt::Debug + Send + Sync {
     }
 }
 
+/// A built wheel far field: one of the two models of [`ModalFarField`], as a value that can
+/// be cloned, compared and stored (the model-build cache keeps it).
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub enum WheelFarField {
+    /// The baffled face in closed form.
+    Baffled(BaffledFarField),
+    /// The unbaffled wheel by boundary elements, the baffled face above their top.
+    Bem(wheel_bem::WheelBemFarField),
+}
+
+impl WheelFarField {
+    fn model(&self) -> &dyn ModalFarField {
+        match self {
+            Self::Baffled(f) => f,
+            Self::Bem(f) => f,
+        }
+    }
+}
+
+impl ModalFarField for WheelFarField {
+    fn modes(&self) -> usize {
+        self.model().modes()
+    }
+
+    fn bound(&self, mode: usize) -> f64 {
+        self.model().bound(mode)
+    }
+
+    fn coefficient(&self, mode: usize, frequency: f64, direction: [f64; 3]) -> Complex<f64> {
+        self.model().coefficient(mode, frequency, direction)
+    }
+
+    fn norms_squared(&self, direction: [f64; 3], pairs: &[(usize, f64)], out: &mut Vec<f64>) {
+        self.model().norms_squared(direction, pairs, out)
+    }
+}
+
 /// The propagation medium.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Air {
     /// Density ρ₀, kg/m³. Default 1.21 kg/m³ (air at 20 °C, MODEL.md Sec 8).
     pub density: f64,

@@ -29,7 +29,7 @@ use num_complex::Complex64;
 use super::{Air, RadiationError};
 
 /// The ground between the track and the microphone.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Ground {
     /// No ground: free field.
     None,
@@ -69,7 +69,7 @@ impl Ground {
 }
 
 /// Where the microphone is and how the vehicle passes it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PassByGeometry {
     /// Vehicle speed V, m/s.
     pub speed: f64,
@@ -94,7 +94,7 @@ pub struct PassByGeometry {
 }
 
 /// One ray from the wheel to the microphone (direct or by the ground).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Ray {
     /// Unit direction the wave leaves the wheel in, wheel-centre coordinates.
     pub direction: [f64; 3],
@@ -107,7 +107,7 @@ pub struct Ray {
 }
 
 /// One reception instant of the pass-by.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Instant {
     /// Reception time, s (0: the wheel emitting abreast of the microphone arrives about
     /// d/c later).

@@ -14,7 +14,7 @@ pub(super) const LAGRANGE_POINTS: usize = 6;
 ///
 /// Built once per wheel and receiver; [`Radiator::pressure`] and [`Radiator::transfer`] only
 /// read it, so one radiator can be shared between threads.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Radiator {
     air: Air,
     sample_rate: f64,

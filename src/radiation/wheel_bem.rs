@@ -111,7 +111,7 @@ const GAUSS3: [(f64, f64); 3] = [
 ];
 
 /// Settings of the boundary-element far field.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WheelBemSettings {
     /// Top of the boundary-element tables, Hz; above it the baffled face model is used.
     /// Default 5000 Hz: there ka ≈ 42 for the 920 mm wheel (flange tip 0.488 m), the
@@ -147,7 +147,7 @@ impl Default for WheelBemSettings {
 }
 
 /// One mode's table.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 struct ModeTable {
     /// Grid frequencies, Hz, increasing.
     frequencies: Vec<f64>,
@@ -165,7 +165,7 @@ struct ModeTable {
 }
 
 /// One mode of the model.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 struct ModeEntry {
     nodal_diameters: u32,
     member: PairMember,
@@ -176,7 +176,7 @@ struct ModeEntry {
 /// Far-field coefficients of the unbaffled wheel's modes by boundary elements below
 /// `max_frequency_hz`, the baffled face model above it (module doc): per unit modal
 /// acceleration, the pressure far away is `coefficient · e^{−ikR}/R`.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct WheelBemFarField {
     air: Air,
     settings: WheelBemSettings,

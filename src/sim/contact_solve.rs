@@ -130,7 +130,7 @@ impl LawModel {
 }
 
 /// The normal law with the run's constants folded in.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
 pub(super) enum NormalLaw {
     /// Eq 7a with the compression's own dependence on dF3 solved out:
     /// `dF3 = per_compression w`, `d dF3 / d F2 = per_lateral`, where

@@ -1,7 +1,7 @@
 //! Settings of one time-domain run, with documented defaults.
 
 /// How a run is integrated, started and stopped.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SimSettings {
     /// Sample rate of the integrator, Hz. Default 200 kHz.
     pub sample_rate: f64,

@@ -30,7 +30,7 @@ pub struct Oscillator {
 }
 
 /// The normal contact law (Eq 7, or non-linear Hertz).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum NormalContact {
     /// `F3 = N + k_H (w3_wheel - w3_rail)` (Eq 7a), `hertz_stiffness` k_H in N/m.
     Linear {

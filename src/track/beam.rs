@@ -50,7 +50,7 @@ pub enum ContactPosition {
 }
 
 /// Mesh and extent of the FE model.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MeshSettings {
     /// Least number of elements per shortest free wavelength at the top frequency.
     pub elements_per_wavelength: f64,
@@ -71,7 +71,7 @@ impl Default for MeshSettings {
 }
 
 /// Which direction of the rail is modelled, with its supports.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Direction {
     /// Vertical bending on vertical supports.
     Vertical(VerticalSupport),
@@ -80,7 +80,7 @@ pub enum Direction {
 }
 
 /// A rail FE model for one direction.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct RailFe {
     /// Rail cross-section.
     pub section: RailSection,
@@ -104,7 +104,7 @@ pub struct RailFe {
 }
 
 /// Response of the rail to a unit force at the contact, at the key nodes on one side.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct FeResponse {
     /// Frequencies, Hz.
     pub frequencies: Vec<f64>,

@@ -63,7 +63,7 @@ pub enum TrackError {
 }
 
 /// Fit reports of both directions.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FitReport {
     /// Vertical fit.
     pub vertical: DirectionFitReport,
@@ -72,7 +72,7 @@ pub struct FitReport {
 }
 
 /// The built track: fitted passive models and the receptances they fit.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct TrackModel {
     /// Vertical receptance model at the contact (direction 3).
     pub vertical: PassiveModel,

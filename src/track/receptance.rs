@@ -4,7 +4,7 @@
 use nalgebra::Complex;
 
 /// A receptance sampled over frequency.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Receptance {
     /// Frequencies, Hz, strictly increasing.
     pub frequencies: Vec<f64>,

@@ -30,7 +30,7 @@ const SAME_NODE: f64 = 1e-9;
 
 /// A point along the rail where the response is wanted, a force may act and a grounded
 /// spring may be attached.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RailPoint {
     /// Position along the rail from the contact position of [`RailFe::contact`] (m, either
     /// sign; sleepers are at x = (j + 1/2) L for a mid-span contact, x = j L above a
@@ -51,7 +51,7 @@ impl RailPoint {
 }
 
 /// Receptances between every pair of requested points, over frequency.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TransferMatrix {
     /// Frequencies, Hz.
     pub frequencies: Vec<f64>,

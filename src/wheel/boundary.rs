@@ -22,7 +22,7 @@ use super::fe::Mesh;
 const EDGES: [(usize, usize, usize); 4] = [(0, 1, 4), (1, 2, 5), (2, 3, 6), (3, 0, 7)];
 
 /// The cross-section's outer boundary and the kept modes' displacements on it.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WheelBoundary {
     /// Boundary nodes (r, z), m, one closed loop counter-clockwise in the (r, z) plane (the
     /// body on the left), no repeated closing node, corner and mid-side FE nodes alternating

@@ -25,7 +25,7 @@ pub struct AddedMass {
 }
 
 /// The wheel's modes and the geometry the other components need.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WheelModel {
     /// Kept modes (all families up to the band top), ascending frequency.
     pub modes: Vec<WheelMode>,

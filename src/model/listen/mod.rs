@@ -114,7 +114,7 @@ pub struct ListenerFigures {
 }
 
 /// The built listener of a problem: the pass-by, the rail's transfer, the background.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Listener {
     geometry: PassByGeometry,
     instants: Vec<Instant>,

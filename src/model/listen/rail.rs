@@ -20,7 +20,7 @@ const RAIL_TABLE_PER_OCTAVE: f64 = 12.0;
 
 /// The rail's pass-by transfer: per instant and per table frequency, the mean-square
 /// pressure per squared velocity amplitude at the contact, each direction.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub(super) struct RailTables {
     pub(super) frequencies: Vec<f64>,
     pub(super) lateral: Vec<Vec<f64>>,

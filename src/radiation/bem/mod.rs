@@ -118,7 +118,7 @@ pub enum BemError {
 }
 
 /// Properties of the surrounding air.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Air {
     /// Density ρ (kg/m³).
     pub density: f64,

@@ -51,7 +51,7 @@ use report::report;
 pub use report::{DecadeError, DirectionFitReport};
 
 /// One modal oscillator at the contact.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 pub struct ModalTerm {
     /// Natural frequency f_k = ω_k / 2π, Hz.
     pub natural_frequency: f64,
@@ -62,7 +62,7 @@ pub struct ModalTerm {
 }
 
 /// `H(ω) = Σ_k r_k / (ω_k² − ω² + 2iζ_kω_kω)`: passive and stable by construction.
-#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Default, serde::Deserialize)]
 pub struct PassiveModel {
     /// The modal terms.
     pub terms: Vec<ModalTerm>,

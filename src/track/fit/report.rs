@@ -7,7 +7,7 @@ use super::PassiveModel;
 use crate::track::receptance::Receptance;
 
 /// Fit error in one decade of frequency.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 pub struct DecadeError {
     /// Lower edge, Hz.
     pub low_hz: f64,
@@ -22,7 +22,7 @@ pub struct DecadeError {
 }
 
 /// How good one direction's fit is.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct DirectionFitReport {
     /// Modal terms kept.
     pub order: usize,
