@@ -11,7 +11,8 @@
 
 use faer::linalg::solvers::SolveCore;
 use faer::sparse::{SparseColMat, Triplet};
-use faer::{Conj, MatMut, Side};
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Conj, Mat, MatMut, MatRef, Par, Side};
 use nalgebra::{DMatrix, SymmetricEigen};
 
 use super::assembly::System;
@@ -115,39 +116,43 @@ pub fn lowest_modes(
                 }
             }
             // Projected matrices A_r = Y^T M X (accurate for the low modes, unlike Y^T K Y,
-            // which loses the digits of omega^2 against the largest stiffness) and M_r = Y^T M Y.
-            let mut ar = DMatrix::<f64>::zeros(q, q);
-            let mut mr = DMatrix::<f64>::zeros(q, q);
-            for j in 0..q {
-                for i in 0..=j {
-                    let yi = &y[i * n..(i + 1) * n];
-                    let a = 0.5
-                        * (dot(yi, &mx[j * n..(j + 1) * n])
-                            + dot(&y[j * n..(j + 1) * n], &mx[i * n..(i + 1) * n]));
-                    let m = dot(yi, &my[j * n..(j + 1) * n]);
-                    ar[(i, j)] = a;
-                    ar[(j, i)] = a;
-                    mr[(i, j)] = m;
-                    mr[(j, i)] = m;
-                }
-            }
+            // which loses the digits of omega^2 against the largest stiffness), symmetrised,
+            // and M_r = Y^T M Y; then X = Y Z (M-orthonormal Ritz vectors). These products
+            // are q^2 n each, the iteration's largest cost beside the solves: faer's blocked
+            // kernels, sequential so that the modes do not depend on the thread count.
+            let yv = MatRef::from_column_major_slice(&y, n, q);
+            let mut g = Mat::<f64>::zeros(q, q);
+            matmul(
+                g.as_mut(),
+                Accum::Replace,
+                yv.transpose(),
+                MatRef::from_column_major_slice(&mx, n, q),
+                1.0,
+                Par::Seq,
+            );
+            let ar = DMatrix::<f64>::from_fn(q, q, |i, j| 0.5 * (g[(i, j)] + g[(j, i)]));
+            matmul(
+                g.as_mut(),
+                Accum::Replace,
+                yv.transpose(),
+                MatRef::from_column_major_slice(&my, n, q),
+                1.0,
+                Par::Seq,
+            );
+            let mr = DMatrix::<f64>::from_fn(q, q, |i, j| 0.5 * (g[(i, j)] + g[(j, i)]));
             let (values, z) = ritz(&ar, &mr);
             let k = values.len();
-            // X = Y Z (M-orthonormal Ritz vectors). If the block lost rank (a spectrum with a
-            // wide gap above the lowest modes leaves no independent content for the other
-            // columns), it shrinks to the k independent directions.
-            for c in 0..k {
-                let col = &mut x[c * n..(c + 1) * n];
-                col.fill(0.0);
-                for r in 0..q {
-                    let zr = z[(r, c)];
-                    if zr != 0.0 {
-                        for (xi, yi) in col.iter_mut().zip(&y[r * n..(r + 1) * n]) {
-                            *xi += zr * yi;
-                        }
-                    }
-                }
-            }
+            // If the block lost rank (a spectrum with a wide gap above the lowest modes
+            // leaves no independent content for the other columns), it shrinks to the k
+            // independent directions.
+            matmul(
+                MatMut::from_column_major_slice_mut(&mut x[..k * n], n, k),
+                Accum::Replace,
+                yv,
+                MatRef::from_column_major_slice(z.as_slice(), q, k),
+                1.0,
+                Par::Seq,
+            );
             if k < q {
                 q = k;
                 for buffer in [&mut x, &mut y, &mut mx, &mut my] {
