@@ -160,9 +160,14 @@ impl Model {
         let band_top = p.highest_frequency();
         let files = loaded.data_files()?;
         let (modal_text, imported) = (files.modal_text, files.receptance);
-        let wheel = build_wheel(loaded, modal_text.as_deref(), band_top, &[])?;
+        // The wheel's finite elements and the track's fit are independent: side by side (the
+        // fit runs on one thread while the wheel's harmonics take the others).
         let band = crate::track::fit_band(p);
-        let track = TrackModel::build(&p.track, imported.as_ref(), band, None)?;
+        let (wheel, track) = rayon::join(
+            || build_wheel(loaded, modal_text.as_deref(), band_top, &[]),
+            || TrackModel::build(&p.track, imported.as_ref(), band, None),
+        );
+        let (wheel, track) = (wheel?, track?);
         let contact = Contact::build(
             &p.contact,
             p.operating.normal_force,
@@ -170,9 +175,16 @@ impl Model {
             p.wheel.rolling_radius,
         )?;
         let settings = sim_settings(loaded);
-        let radiator = radiator_for(loaded, &wheel, settings.sample_rate)?;
-        let far_field = far_field_for(loaded, &wheel)?;
-        let listener = listen::Listener::build(p, Some(&track), wheel.rolling_radius)?;
+        let (radiator, (far_field, listener)) = rayon::join(
+            || radiator_for(loaded, &wheel, settings.sample_rate),
+            || {
+                rayon::join(
+                    || far_field_for(loaded, &wheel),
+                    || listen::Listener::build(p, Some(&track), wheel.rolling_radius),
+                )
+            },
+        );
+        let (radiator, far_field, listener) = (radiator?, far_field?, listener?);
         let mut actuators = Vec::new();
         let mut patched = PatchedBodies::default();
         for actuator in crate::actuator::build_catalogue(&p.actuators)? {
@@ -397,8 +409,11 @@ fn build_actuator(
                 match built.radiating.iter().find(|(w, _, _)| *w == patched.wheel) {
                     Some((_, r, f)) => (r.clone(), Arc::clone(f)),
                     None => {
-                        let r = radiator_for(loaded, &patched.wheel, sample_rate)?;
-                        let f = far_field_for(loaded, &patched.wheel)?;
+                        let (r, f) = rayon::join(
+                            || radiator_for(loaded, &patched.wheel, sample_rate),
+                            || far_field_for(loaded, &patched.wheel),
+                        );
+                        let (r, f) = (r?, f?);
                         built
                             .radiating
                             .push((patched.wheel.clone(), r.clone(), Arc::clone(&f)));
