@@ -1,12 +1,187 @@
 //! Benchmarks of the optimiser on the shared analytic problems
-//! (`dither_opt::optimise::test_problems`): one step QP, one hypervolume, one full run.
+//! (`dither_opt::optimise::test_problems`): first a table of the search's reach, then
+//! (criterion) one step QP, one hypervolume, one full run.
+//!
+//! The table: per constrained problem, the evaluations after which the feasible front of
+//! the evaluations made so far first reaches 98 % of the analytic front's hypervolume
+//! (`AnalyticProblem::evaluations_to_fraction`), over seeds 1-10 at default settings with
+//! a budget of 5000 evaluations and no convergence stop; median, minimum and maximum over
+//! the seeds that reach it, and how many do. Each run stops once it has reached the
+//! fraction (the count is taken from the run's own evaluation order, so stopping changes
+//! nothing); a run on one thread, so the figures do not depend on the machine's cores.
+//! Beside it the NSGA-II figures (pymoo 0.6.2, population 50, median of the same seeds,
+//! same scoring) and the figures of the search before its basin restarts.
+//!
+//! `cargo bench --bench optimiser -- nomatch` prints the table alone (about a minute).
 
 use std::hint::black_box;
+use std::sync::Mutex;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::Criterion;
+use dither_opt::interrupt::Interrupt;
 use dither_opt::optimise::qp::QuadraticProgram;
-use dither_opt::optimise::{optimise, test_problems, RunOptions, Settings};
-use dither_opt::pareto::hypervolume;
+use dither_opt::optimise::test_problems::AnalyticProblem;
+use dither_opt::optimise::{
+    optimise, test_problems, Category, Design, Evaluation, Evaluator, RunOptions, Settings,
+    StopLimits,
+};
+use dither_opt::pareto::{dominates, hypervolume};
+
+/// Fraction of the analytic hypervolume to reach.
+const FRACTION: f64 = 0.98;
+/// Evaluation budget of each run.
+const BUDGET: usize = 5000;
+/// Seeds run.
+const SEEDS: std::ops::RangeInclusive<u64> = 1..=10;
+
+/// Per problem: NSGA-II's median evaluations to the fraction (pymoo 0.6.2, population
+/// 50, seeds 1-10; `None`: not measured), and the search's median / min / max / seeds
+/// reaching it before the basin restarts (`None` in place of a figure: no seed reached).
+const COMPARED: [(&str, Option<usize>, [Option<usize>; 3], usize); 5] = [
+    ("BNH", Some(201), [Some(121), Some(93), Some(228)], 10),
+    ("SRN", Some(474), [Some(273), Some(245), Some(560)], 10),
+    ("TNK", Some(4472), [Some(429), Some(378), Some(750)], 10),
+    ("OSY", None, [Some(670), Some(441), Some(720)], 5),
+    ("CONSTR", Some(1010), [Some(100), Some(78), Some(118)], 10),
+];
+
+/// An analytic problem that requests a stop once the evaluations it has made reach the
+/// fraction: the rest of a 5000-evaluation run would change no figure of the table.
+struct StopAtFraction {
+    problem: AnalyticProblem,
+    target: f64,
+    front: Mutex<Vec<Vec<f64>>>,
+    stop: Interrupt,
+}
+
+impl Evaluator for StopAtFraction {
+    type Details = ();
+
+    fn categories(&self) -> Vec<Category> {
+        self.problem.categories()
+    }
+
+    fn n_objectives(&self) -> usize {
+        self.problem.n_objectives()
+    }
+
+    fn n_constraints(&self) -> usize {
+        self.problem.n_constraints()
+    }
+
+    fn evaluate(&self, design: &Design) -> Evaluation<()> {
+        let e = self.problem.evaluate(design);
+        if e.is_feasible() {
+            if let Ok(mut front) = self.front.lock() {
+                let p = &e.objectives;
+                if !front.iter().any(|q| q == p || dominates(q, p)) {
+                    front.retain(|q| !dominates(p, q));
+                    front.push(p.clone());
+                    if hypervolume(&front, &self.problem.reference_point) >= self.target {
+                        self.stop.request();
+                    }
+                }
+            }
+        }
+        e
+    }
+}
+
+/// Evaluations to the fraction of each seed's run (`None`: not within the budget).
+fn reach(problem: &AnalyticProblem) -> Vec<Option<usize>> {
+    let exact = problem.analytic_hypervolume();
+    SEEDS
+        .map(|seed| {
+            let evaluator = StopAtFraction {
+                problem: problem.clone(),
+                target: FRACTION * exact,
+                front: Mutex::new(Vec::new()),
+                stop: Interrupt::new(),
+            };
+            let mut settings = Settings {
+                limits: StopLimits {
+                    max_evaluations: BUDGET,
+                    convergence_window: 0,
+                    ..StopLimits::default()
+                },
+                ..Settings::default()
+            };
+            settings.search.seed = seed;
+            let options = RunOptions {
+                settings,
+                stop: Some(evaluator.stop.clone()),
+                ..RunOptions::default()
+            };
+            let result = optimise(&evaluator, options).ok()?;
+            problem.evaluations_to_fraction(&result.evaluations, exact, FRACTION)
+        })
+        .collect()
+}
+
+fn figure(v: Option<usize>) -> String {
+    v.map_or_else(|| "-".to_string(), |n| n.to_string())
+}
+
+/// Median (the mean of the middle two of an even count), minimum and maximum.
+fn summary(reached: &[usize]) -> [Option<usize>; 3] {
+    let mut v = reached.to_vec();
+    v.sort_unstable();
+    if v.is_empty() {
+        return [None; 3];
+    }
+    let k = v.len();
+    let median = if k % 2 == 1 {
+        v[k / 2]
+    } else {
+        (v[k / 2 - 1] + v[k / 2]).div_ceil(2)
+    };
+    [Some(median), v.first().copied(), v.last().copied()]
+}
+
+fn reach_table() {
+    println!(
+        "\nEvaluations to {:.0} % of the analytic hypervolume, seeds {}-{}, budget {BUDGET}:",
+        100.0 * FRACTION,
+        SEEDS.start(),
+        SEEDS.end()
+    );
+    println!("| problem | NSGA-II median | before: median / min / max | seeds | after: median / min / max | seeds | per seed |");
+    println!("|---|---:|---:|---:|---:|---:|---|");
+    let pool = match rayon::ThreadPoolBuilder::new().num_threads(1).build() {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("cannot build a one-thread pool: {e}");
+            return;
+        }
+    };
+    for problem in test_problems::constrained_problems() {
+        let per_seed = pool.install(|| reach(&problem));
+        let reached: Vec<usize> = per_seed.iter().flatten().copied().collect();
+        let [median, min, max] = summary(&reached);
+        let (nsga, before, before_seeds) = COMPARED
+            .iter()
+            .find(|c| c.0 == problem.name)
+            .map_or((None, [None; 3], 0), |c| (c.1, c.2, c.3));
+        println!(
+            "| {} | {} | {} / {} / {} | {before_seeds} | {} / {} / {} | {} | {} |",
+            problem.name,
+            figure(nsga),
+            figure(before[0]),
+            figure(before[1]),
+            figure(before[2]),
+            figure(median),
+            figure(min),
+            figure(max),
+            reached.len(),
+            per_seed
+                .iter()
+                .map(|v| figure(*v))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+    }
+    println!();
+}
 
 fn step_qp(c: &mut Criterion) {
     // The size of a two-variable step: 2 step variables + 3 elastic slacks, 3 rows.
@@ -55,5 +230,11 @@ fn full_run(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, step_qp, hypervolume_2d, full_run);
-criterion_main!(benches);
+fn main() {
+    reach_table();
+    let mut criterion = Criterion::default().configure_from_args();
+    step_qp(&mut criterion);
+    hypervolume_2d(&mut criterion);
+    full_run(&mut criterion);
+    criterion.final_summary();
+}

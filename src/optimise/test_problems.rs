@@ -14,7 +14,7 @@
 //! each objective (rounded up), a common convention (e.g. ZDT1's (1.1, 1.1)).
 
 use super::evaluation::{Category, Design, EvalState, Evaluation, Evaluator};
-use crate::pareto::{hypervolume, non_dominated};
+use crate::pareto::{dominates, hypervolume, non_dominated};
 
 /// Objectives and constraint values of a point.
 pub type ProblemFunction = fn(&[f64]) -> (Vec<f64>, Vec<f64>);
@@ -62,6 +62,33 @@ impl AnalyticProblem {
     /// [`Self::reference_point`].
     pub fn analytic_hypervolume(&self) -> f64 {
         hypervolume(&self.analytic_front(20_001), &self.reference_point)
+    }
+
+    /// The number of evaluations after which the feasible front of the evaluations made so
+    /// far (in the order made) first reaches `fraction` of `exact` (the analytic
+    /// hypervolume) against [`Self::reference_point`]; `None` if it never does.
+    pub fn evaluations_to_fraction<D>(
+        &self,
+        evaluations: &[(Design, Evaluation<D>)],
+        exact: f64,
+        fraction: f64,
+    ) -> Option<usize> {
+        let mut front: Vec<Vec<f64>> = Vec::new();
+        for (k, (_, e)) in evaluations.iter().enumerate() {
+            if !e.is_feasible() {
+                continue;
+            }
+            let p = &e.objectives;
+            if front.iter().any(|q| q == p || dominates(q, p)) {
+                continue;
+            }
+            front.retain(|q| !dominates(p, q));
+            front.push(p.clone());
+            if hypervolume(&front, &self.reference_point) >= fraction * exact {
+                return Some(k + 1);
+            }
+        }
+        None
     }
 }
 
