@@ -28,7 +28,7 @@ pub struct SearchSettings {
     /// Trust-region subproblems kept active per category (one candidate each per batch).
     /// Default 6.
     pub subproblems_per_category: usize,
-    /// Diverse starts of each anchor subproblem (an objective minimised alone). Default 3.
+    /// Diverse starts of each anchor subproblem (an objective minimised alone). Default 5.
     pub anchor_starts: usize,
     /// Initial trust-region radius, as a fraction of each variable's range (infinity
     /// norm). Default 0.1.
@@ -42,6 +42,26 @@ pub struct SearchSettings {
     /// Hypervolume reference point (raw objective units); `None`: the nadir of the first
     /// feasible front plus a tenth of its range.
     pub reference_point: Option<Vec<f64>>,
+    /// A subproblem converges when its model predicts a smaller decrease of its merit
+    /// than this, in units of the front's range of the objective it minimises: a step
+    /// that moves its front point by less than the shortest gap worth filling
+    /// (`min_gap`) is not worth an evaluation. Default 1e-3.
+    #[serde(default = "default_min_decrease")]
+    pub min_decrease: f64,
+    /// Basin restarts (multi-level single linkage over the space-filling designs, with
+    /// exploration designs where none qualifies; [`super::trust_region`]): once a
+    /// category's anchors have converged, one subproblem at a time is started outside
+    /// every basin searched so far. Default true.
+    #[serde(default = "default_restarts")]
+    pub restarts: bool,
+}
+
+fn default_min_decrease() -> f64 {
+    1e-3
+}
+
+fn default_restarts() -> bool {
+    true
 }
 
 impl Default for SearchSettings {
@@ -56,6 +76,8 @@ impl Default for SearchSettings {
             penalty: 100.0,
             min_gap: 1e-3,
             reference_point: None,
+            min_decrease: default_min_decrease(),
+            restarts: default_restarts(),
         }
     }
 }
@@ -451,6 +473,13 @@ fn validate_settings(settings: &Settings) -> Result<(), OptimiseError> {
     }
     if s.min_gap.is_nan() || s.min_gap < 0.0 {
         return bad("min_gap", "a non-negative fraction", s.min_gap.to_string());
+    }
+    if s.min_decrease.is_nan() || s.min_decrease < 0.0 {
+        return bad(
+            "min_decrease",
+            "a non-negative fraction",
+            s.min_decrease.to_string(),
+        );
     }
     let tol = settings.limits.convergence_tolerance;
     if tol.is_nan() || tol < 0.0 {

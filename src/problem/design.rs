@@ -81,6 +81,13 @@ pub struct OptimiserInput {
     /// Shortest gap of the normalised front that gets a new subproblem, fraction.
     /// Default 1e-3.
     pub min_gap: f64,
+    /// Smallest decrease of its merit a subproblem's model must predict for a further
+    /// step, fraction of the front's range of the objective it minimises. Default 1e-3.
+    pub min_decrease: f64,
+    /// Basin restarts: once each actuator's anchors have converged, one subproblem at a
+    /// time starts outside every basin searched so far (multi-level single linkage, with
+    /// space-filling exploration designs where no start qualifies). Default true.
+    pub restarts: bool,
 }
 
 impl Default for OptimiserInput {
@@ -99,6 +106,8 @@ impl Default for OptimiserInput {
             min_radius: search.min_radius,
             penalty: search.penalty,
             min_gap: search.min_gap,
+            min_decrease: search.min_decrease,
+            restarts: search.restarts,
         }
     }
 }
@@ -117,6 +126,8 @@ impl OptimiserInput {
                 penalty: self.penalty,
                 min_gap: self.min_gap,
                 reference_point: None,
+                min_decrease: self.min_decrease,
+                restarts: self.restarts,
             },
             limits: StopLimits {
                 max_evaluations: self.max_evaluations,
@@ -171,6 +182,7 @@ impl OptimiserInput {
         }
         v.positive("penalty", self.penalty, "(dimensionless)");
         v.in_range("min_gap", self.min_gap, 0.0, 1.0, "(fraction)");
+        v.in_range("min_decrease", self.min_decrease, 0.0, 1.0, "(fraction)");
     }
 }
 

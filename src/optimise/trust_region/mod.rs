@@ -26,6 +26,7 @@
 //! the thread count changes nothing.
 
 mod checks;
+mod restart;
 mod spawn;
 mod step;
 
@@ -82,6 +83,9 @@ struct Subproblem {
     backoff: f64,
     active: bool,
     pending: Option<Pending>,
+    /// A basin restart ([`restart`]): started from a design outside every basin searched.
+    #[serde(default)]
+    restart: bool,
 }
 
 /// The multi-objective trust-region solver; everything `init` sets up is a serialised
@@ -104,6 +108,14 @@ pub struct MultiObjectiveTrustRegion<D> {
     anchors_spawned: Vec<bool>,
     levels_tried: Vec<Vec<(usize, f64)>>,
     pub(super) reference: Option<Vec<f64>>,
+    /// Log indices of the space-filling designs (the start's Latin hypercubes and the
+    /// exploration designs): the candidate starts of the basin restarts.
+    #[serde(default)]
+    samples: Vec<usize>,
+    /// Log indices of every design a subproblem has used as its incumbent, in the order
+    /// first used: the basins searched so far.
+    #[serde(default)]
+    searched: Vec<usize>,
     pub(super) history: Vec<HypervolumeRecord>,
     pub(super) batches: u64,
     /// Not serialised: a resumed run re-checks its (possibly new) limits.
@@ -131,6 +143,8 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
             anchors_spawned: Vec::new(),
             levels_tried: Vec::new(),
             reference: None,
+            samples: Vec::new(),
+            searched: Vec::new(),
             history: Vec::new(),
             batches: 0,
             stop: None,
@@ -331,8 +345,14 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
         // Rounds of spawn-then-propose: a subproblem that converges while proposing is
         // replaced within the same batch, so batches stay full.
         let mut proposed: Vec<bool> = Vec::new();
+        let mut explore = vec![false; self.categories.len()];
         for _round in 0..=2 * self.settings.subproblems_per_category {
             self.spawn(&mut rng);
+            if self.settings.restarts {
+                for c in 0..self.categories.len() {
+                    explore[c] = self.spawn_restart(c, &fronts[c], &scalings[c], &mut rng);
+                }
+            }
             proposed.resize(self.subproblems.len(), false);
             let mut any = false;
             #[allow(clippy::needless_range_loop)] // `propose` borrows `self` mutably
@@ -373,6 +393,13 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
                 break;
             }
         }
+        let first_exploration = designs.len();
+        for (c, wanted) in explore.iter().enumerate() {
+            if let Some(d) = wanted.then(|| self.exploration_design(c, &mut rng)).flatten() {
+                designs.push(d);
+                owners.push(None);
+            }
+        }
         if designs.is_empty() {
             self.stop = Some(StopReason::Exhausted);
             return;
@@ -382,6 +409,11 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
             self.record_hypervolume();
             self.stop = Some(StopReason::Interrupted);
             return;
+        }
+        for index in indices[first_exploration..].iter().flatten() {
+            if !self.samples.contains(index) {
+                self.samples.push(*index);
+            }
         }
         for (owner, index) in owners.iter().zip(&indices) {
             if let Some(s) = owner {
@@ -464,6 +496,7 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
         self.anchors_spawned = vec![false; categories.len()];
         self.levels_tried = vec![Vec::new(); categories.len()];
         let mut designs = Vec::new();
+        let mut sampled = Vec::new();
         for (c, cat) in categories.iter().enumerate() {
             let n = cat.dimension();
             let count = (self.settings.initial_samples_per_variable * n).max(2 * n + 2);
@@ -489,8 +522,10 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
             for u in latin_hypercube(count, n, &mut rng) {
                 let x = cat.from_unit(&u);
                 if cat.admits(&x, 0.0) {
+                    sampled.push(designs.len());
                     designs.push(Design { category: c, x });
                 } else if let Some(u) = project_admissible(cat, &u) {
+                    sampled.push(designs.len());
                     designs.push(Design {
                         category: c,
                         x: cat.from_unit(&u),
@@ -499,7 +534,12 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
             }
         }
         self.categories = categories;
-        self.evaluate_batch(ctx, designs);
+        let indices = self.evaluate_batch(ctx, designs);
+        for index in sampled.into_iter().filter_map(|k| indices[k]) {
+            if !self.samples.contains(&index) {
+                self.samples.push(index);
+            }
+        }
         self.record_hypervolume();
         Ok(())
     }

@@ -34,6 +34,7 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
                             active: true,
                             backoff: CONSTRAINT_BACKOFF,
                             pending: None,
+                            restart: false,
                         });
                     }
                 }
@@ -60,6 +61,7 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
                     active: true,
                     backoff: CONSTRAINT_BACKOFF,
                     pending: None,
+                    restart: false,
                 });
                 active += 1;
             }
