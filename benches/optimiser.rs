@@ -107,27 +107,12 @@ fn reach(problem: &AnalyticProblem) -> Vec<Option<usize>> {
                 ..Settings::default()
             };
             settings.search.seed = seed;
-            if let Ok(v) = std::env::var("TMP_AS") { settings.search.anchor_starts = v.parse().unwrap(); }
-            if let Ok(v) = std::env::var("TMP_SP") { settings.search.subproblems_per_category = v.parse().unwrap(); }
-            if let Ok(v) = std::env::var("TMP_IS") { settings.search.initial_samples_per_variable = v.parse().unwrap(); }
             let options = RunOptions {
                 settings,
                 stop: Some(evaluator.stop.clone()),
                 ..RunOptions::default()
             };
             let result = optimise(&evaluator, options).ok()?;
-            if std::env::var("TMP_TRACE").is_ok_and(|v| v == problem.name) {
-                let mut line = format!("seed {seed}:");
-                for k in (10..=result.evaluations.len()).step_by(10) {
-                    let r = 0;
-                    let _ = r;
-                    let pts: Vec<Vec<f64>> = result.evaluations[..k].iter().filter(|e| e.1.is_feasible()).map(|e| e.1.objectives.clone()).collect();
-                    let hv = hypervolume(&dither_opt::pareto::non_dominated(&pts).into_iter().map(|i| pts[i].clone()).collect::<Vec<_>>(), &problem.reference_point);
-                    line += &format!(" {k}:{:.3}", hv / exact);
-                }
-                println!("{line}");
-                if std::env::var("TMP_PTS").is_ok() { for (d, e) in &result.evaluations { println!("  {:?} -> {:?} {}", d.x, e.objectives, e.is_feasible()); } }
-            }
             problem.evaluations_to_fraction(&result.evaluations, exact, FRACTION)
         })
         .collect()

@@ -48,20 +48,21 @@ pub struct SearchSettings {
     /// (`min_gap`) is not worth an evaluation. Default 1e-3.
     #[serde(default = "default_min_decrease")]
     pub min_decrease: f64,
-    /// Basin restarts (multi-level single linkage over the space-filling designs, with
-    /// exploration designs where none qualifies; [`super::trust_region`]): once a
-    /// category's anchors have converged, one subproblem at a time is started outside
-    /// every basin searched so far. Default true.
-    #[serde(default = "default_restarts")]
-    pub restarts: bool,
+    /// Basin restarts kept active per category (multi-level single linkage over the
+    /// space-filling designs, with exploration designs where no start qualifies;
+    /// [`super::trust_region`]): once a category's anchors have converged, up to this many
+    /// subproblems at a time start outside every basin searched so far; 0 disables them.
+    /// Default 2.
+    #[serde(default = "default_restart_subproblems")]
+    pub restart_subproblems: usize,
 }
 
 fn default_min_decrease() -> f64 {
     1e-3
 }
 
-fn default_restarts() -> bool {
-    true
+fn default_restart_subproblems() -> usize {
+    2
 }
 
 impl Default for SearchSettings {
@@ -77,7 +78,7 @@ impl Default for SearchSettings {
             min_gap: 1e-3,
             reference_point: None,
             min_decrease: default_min_decrease(),
-            restarts: default_restarts(),
+            restart_subproblems: default_restart_subproblems(),
         }
     }
 }

@@ -84,10 +84,11 @@ pub struct OptimiserInput {
     /// Smallest decrease of its merit a subproblem's model must predict for a further
     /// step, fraction of the front's range of the objective it minimises. Default 1e-3.
     pub min_decrease: f64,
-    /// Basin restarts: once each actuator's anchors have converged, one subproblem at a
-    /// time starts outside every basin searched so far (multi-level single linkage, with
-    /// space-filling exploration designs where no start qualifies). Default true.
-    pub restarts: bool,
+    /// Basin restarts run side by side per actuator, count: once an actuator's anchors
+    /// have converged, up to this many subproblems at a time start outside every basin
+    /// searched so far (multi-level single linkage, with space-filling exploration designs
+    /// where no start qualifies); 0 disables them. Default 2.
+    pub restart_subproblems: usize,
 }
 
 impl Default for OptimiserInput {
@@ -107,7 +108,7 @@ impl Default for OptimiserInput {
             penalty: search.penalty,
             min_gap: search.min_gap,
             min_decrease: search.min_decrease,
-            restarts: search.restarts,
+            restart_subproblems: search.restart_subproblems,
         }
     }
 }
@@ -127,7 +128,7 @@ impl OptimiserInput {
                 min_gap: self.min_gap,
                 reference_point: None,
                 min_decrease: self.min_decrease,
-                restarts: self.restarts,
+                restart_subproblems: self.restart_subproblems,
             },
             limits: StopLimits {
                 max_evaluations: self.max_evaluations,
@@ -157,6 +158,13 @@ impl OptimiserInput {
             if !(1..=1000).contains(&value) {
                 v.fail(key, "a count of 1 to 1000", value);
             }
+        }
+        if self.restart_subproblems > 1000 {
+            v.fail(
+                "restart_subproblems",
+                "a count of 0 to 1000",
+                self.restart_subproblems,
+            );
         }
         v.non_negative("max_wall_time_s", self.max_wall_time_s, "s");
         v.non_negative(

@@ -348,7 +348,7 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
         let mut explore = vec![false; self.categories.len()];
         for _round in 0..=2 * self.settings.subproblems_per_category {
             self.spawn(&mut rng);
-            if self.settings.restarts {
+            if self.settings.restart_subproblems > 0 {
                 for c in 0..self.categories.len() {
                     explore[c] = self.spawn_restart(c, &fronts[c], &scalings[c], &mut rng);
                 }

@@ -14,7 +14,8 @@
 //! `r_N = π^{-1/2} (Γ(1 + n/2) σ ln N / N)^{1/n}`,   `σ =` [`MLSL_SIGMA`],
 //!
 //! for `N` space-filling designs in the unit cube of `n` variables. Once a category's
-//! anchors have converged, one restart subproblem at a time runs in it: a random
+//! anchors have converged, up to `restart_subproblems` restart subproblems at a time run
+//! in it ([`SearchSettings`](crate::optimise::SearchSettings)), each with a random
 //! scalarisation (an anchor or a level within the current front), started from the
 //! space-filling design of least merit that no evaluated design within `r_N` betters and
 //! that lies farther than `r_N` from every design a subproblem has used as its incumbent
@@ -23,7 +24,7 @@
 //! the one farthest from every evaluated design of the category (the maximin rule), which
 //! makes `N` grow and `r_N` shrink, so that every basin of positive volume eventually
 //! receives a start (MLSL's probabilistic guarantee, with the sample grown where it is
-//! sparsest). The restarts take at most one evaluation per batch and category.
+//! sparsest). Each restart takes at most one evaluation per batch.
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -39,6 +40,11 @@ use crate::optimise::scalarise::{
 /// MLSL's `σ`: with `σ > 4` the expected number of local searches stays finite as the
 /// sample grows (Rinnooy Kan & Timmer 1987, Theorem 8); 4 is the bound itself.
 pub const MLSL_SIGMA: f64 = 4.0;
+
+/// Share of the restarts that are epsilon levels (the rest are anchors): the anchors
+/// had their multi-start already, and a basin missing from the inside of the front (OSY's
+/// `x5 = 1` corner) is reached only by a level that crosses it.
+pub const RESTART_LEVEL_SHARE: f64 = 0.8;
 
 /// Random points compared by the maximin rule for one exploration design.
 pub const EXPLORATION_CANDIDATES: usize = 200;
@@ -70,8 +76,8 @@ pub fn critical_distance(dimension: usize, samples: usize) -> f64 {
 }
 
 impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustRegion<D> {
-    /// Adds category `c`'s restart subproblem when its anchors have converged and no
-    /// restart runs; returns whether the category wants an exploration design instead
+    /// Adds a restart subproblem to category `c` when its anchors have converged and
+    /// fewer than `restart_subproblems` restarts run; returns whether the category wants an exploration design instead
     /// (no space-filling design qualifies as a start).
     pub(super) fn spawn_restart(
         &mut self,
@@ -80,11 +86,18 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
         scaling: &Scaling,
         rng: &mut ChaCha8Rng,
     ) -> bool {
-        let busy = self.subproblems.iter().any(|s| {
+        let anchors = self.subproblems.iter().any(|s| {
             s.active
                 && s.category == c
-                && (s.restart || s.scalarisation.bounds.iter().all(Option::is_none))
+                && !s.restart
+                && s.scalarisation.bounds.iter().all(Option::is_none)
         });
+        let running = self
+            .subproblems
+            .iter()
+            .filter(|s| s.active && s.category == c && s.restart)
+            .count();
+        let busy = anchors || running >= self.settings.restart_subproblems;
         if busy {
             return false;
         }
@@ -105,13 +118,14 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
         false
     }
 
-    /// An anchor (half the time, or without a front) or an epsilon level drawn uniformly
-    /// within the front's range of every objective but the primary.
+    /// An epsilon level drawn uniformly within the front's range of every objective but
+    /// the primary ([`RESTART_LEVEL_SHARE`] of the time), else (or without a front) an
+    /// anchor.
     fn restart_scalarisation(&self, front: &[usize], rng: &mut ChaCha8Rng) -> EpsilonConstraint {
         let m = self.n_objectives;
         let primary = rng.random_range(0..m);
         let mut bounds = vec![None; m];
-        if front.len() >= 2 && rng.random_bool(0.5) {
+        if front.len() >= 2 && rng.random_bool(RESTART_LEVEL_SHARE) {
             for (i, b) in bounds.iter_mut().enumerate() {
                 if i == primary {
                     continue;
