@@ -15,17 +15,12 @@
 //! `cargo bench --bench optimiser -- nomatch` prints the table alone (about a minute).
 
 use std::hint::black_box;
-use std::sync::Mutex;
 
 use criterion::Criterion;
-use dither_opt::interrupt::Interrupt;
 use dither_opt::optimise::qp::QuadraticProgram;
-use dither_opt::optimise::test_problems::AnalyticProblem;
-use dither_opt::optimise::{
-    optimise, test_problems, Category, Design, Evaluation, Evaluator, RunOptions, Settings,
-    StopLimits,
-};
-use dither_opt::pareto::{dominates, hypervolume};
+use dither_opt::optimise::test_problems::{AnalyticProblem, StopAtFraction};
+use dither_opt::optimise::{optimise, test_problems, RunOptions, Settings, StopLimits};
+use dither_opt::pareto::hypervolume;
 
 /// Fraction of the analytic hypervolume to reach.
 const FRACTION: f64 = 0.98;
@@ -45,59 +40,12 @@ const COMPARED: [(&str, Option<usize>, [Option<usize>; 3], usize); 5] = [
     ("CONSTR", Some(1010), [Some(100), Some(78), Some(118)], 10),
 ];
 
-/// An analytic problem that requests a stop once the evaluations it has made reach the
-/// fraction: the rest of a 5000-evaluation run would change no figure of the table.
-struct StopAtFraction {
-    problem: AnalyticProblem,
-    target: f64,
-    front: Mutex<Vec<Vec<f64>>>,
-    stop: Interrupt,
-}
-
-impl Evaluator for StopAtFraction {
-    type Details = ();
-
-    fn categories(&self) -> Vec<Category> {
-        self.problem.categories()
-    }
-
-    fn n_objectives(&self) -> usize {
-        self.problem.n_objectives()
-    }
-
-    fn n_constraints(&self) -> usize {
-        self.problem.n_constraints()
-    }
-
-    fn evaluate(&self, design: &Design) -> Evaluation<()> {
-        let e = self.problem.evaluate(design);
-        if e.is_feasible() {
-            if let Ok(mut front) = self.front.lock() {
-                let p = &e.objectives;
-                if !front.iter().any(|q| q == p || dominates(q, p)) {
-                    front.retain(|q| !dominates(p, q));
-                    front.push(p.clone());
-                    if hypervolume(&front, &self.problem.reference_point) >= self.target {
-                        self.stop.request();
-                    }
-                }
-            }
-        }
-        e
-    }
-}
-
 /// Evaluations to the fraction of each seed's run (`None`: not within the budget).
 fn reach(problem: &AnalyticProblem) -> Vec<Option<usize>> {
     let exact = problem.analytic_hypervolume();
     SEEDS
         .map(|seed| {
-            let evaluator = StopAtFraction {
-                problem: problem.clone(),
-                target: FRACTION * exact,
-                front: Mutex::new(Vec::new()),
-                stop: Interrupt::new(),
-            };
+            let evaluator = StopAtFraction::new(problem.clone(), FRACTION * exact);
             let mut settings = Settings {
                 limits: StopLimits {
                     max_evaluations: BUDGET,
@@ -109,7 +57,7 @@ fn reach(problem: &AnalyticProblem) -> Vec<Option<usize>> {
             settings.search.seed = seed;
             let options = RunOptions {
                 settings,
-                stop: Some(evaluator.stop.clone()),
+                stop: Some(evaluator.stop()),
                 ..RunOptions::default()
             };
             let result = optimise(&evaluator, options).ok()?;
@@ -155,7 +103,9 @@ fn reach_table() {
         }
     };
     for problem in test_problems::constrained_problems() {
+        let started = std::time::Instant::now();
         let per_seed = pool.install(|| reach(&problem));
+        eprintln!("{}: {:.1} s", problem.name, started.elapsed().as_secs_f64());
         let reached: Vec<usize> = per_seed.iter().flatten().copied().collect();
         let [median, min, max] = summary(&reached);
         let (nsga, before, before_seeds) = COMPARED

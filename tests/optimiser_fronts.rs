@@ -6,17 +6,16 @@
 //! front's (computed from 20 001 samples per piece of the analytic Pareto set), and no
 //! reported point may violate a constraint (`g <= 0` exactly).
 //!
-//! Target 98 %, measured (seed 1): BNH 99.38, SRN 98.86, TNK 98.58, OSY 98.27,
-//! CONSTR 99.77 %. The margin is thin on TNK (disconnected, wavy front) and OSY (six
-//! variables, concave first objective, non-convex g6: several basins): with seeds 2 and
-//! 3 they give TNK 98.0 / 97.7 % and OSY 97.5 / 83.2 % (seed 3 misses the x1 = 5 basin
-//! for part of the front). The default `min_radius` (5e-3) was chosen on these problems.
-//! For comparison, pymoo 0.6.2 NSGA-II (population 50, 500 evaluations, median of seeds
-//! 1-10, same reference points) reaches BNH 98.8, SRN 97.3, TNK 85.1, OSY 35.3,
-//! CONSTR 96.1 %.
+//! Target 98 %, measured (seed 1): BNH 99.75, SRN 99.16, TNK 98.54, OSY 99.47,
+//! CONSTR 99.76 %. TNK (disconnected, wavy front) and OSY (six variables, concave first
+//! objective, non-convex g6: several basins) have the thinnest margins; OSY's basins are
+//! found at every seed by the basin restarts (`every_seed_reaches_98_percent`). The
+//! default `min_radius` (5e-3) was chosen on these problems. For comparison, pymoo 0.6.2
+//! NSGA-II (population 50, 500 evaluations, median of seeds 1-10, same reference points)
+//! reaches BNH 98.8, SRN 97.3, TNK 85.1, OSY 35.3, CONSTR 96.1 %.
 
-use dither_opt::optimise::test_problems::{self, AnalyticProblem};
-use dither_opt::optimise::{optimise, RunOptions};
+use dither_opt::optimise::test_problems::{self, AnalyticProblem, StopAtFraction};
+use dither_opt::optimise::{optimise, RunOptions, Settings, StopLimits};
 use dither_opt::pareto::hypervolume;
 
 fn check(problem: AnalyticProblem, floor: f64) {
@@ -94,4 +93,80 @@ fn osy() {
 #[test]
 fn constr() {
     check(test_problems::constr(), 0.98);
+}
+
+/// Evaluations after which each seed of `seeds` first reaches `floor` of the analytic
+/// hypervolume (default settings, a budget of `budget` evaluations, no convergence stop;
+/// a run stops once it has reached the floor, which changes no count). Panics, with every
+/// seed's figure, if a seed misses it.
+fn evaluations_to_floor(
+    problem: &AnalyticProblem,
+    seeds: std::ops::RangeInclusive<u64>,
+    budget: usize,
+    floor: f64,
+) -> Vec<usize> {
+    let exact = problem.analytic_hypervolume();
+    let mut reached = Vec::new();
+    for seed in seeds {
+        let mut settings = Settings {
+            limits: StopLimits {
+                max_evaluations: budget,
+                convergence_window: 0,
+                ..StopLimits::default()
+            },
+            ..Settings::default()
+        };
+        settings.search.seed = seed;
+        let evaluator = StopAtFraction::new(problem.clone(), floor * exact);
+        let options = RunOptions {
+            settings,
+            stop: Some(evaluator.stop()),
+            ..RunOptions::default()
+        };
+        let result = optimise(&evaluator, options).unwrap_or_else(|e| panic!("{e}"));
+        reached.push(problem.evaluations_to_fraction(&result.evaluations, exact, floor));
+    }
+    eprintln!(
+        "{}: evaluations to {floor} of the analytic HV per seed: {reached:?}",
+        problem.name
+    );
+    assert!(
+        reached.iter().all(Option::is_some),
+        "{}: a seed misses {floor} within {budget} evaluations: {reached:?}",
+        problem.name
+    );
+    let mut counts: Vec<usize> = reached.into_iter().flatten().collect();
+    counts.sort_unstable();
+    counts
+}
+
+/// The median of sorted counts (the upper middle one of an even number).
+fn median(sorted: &[usize]) -> usize {
+    sorted[sorted.len() / 2]
+}
+
+/// Every seed 1-10 of every constrained problem reaches 98 % of the analytic
+/// hypervolume, and the median in at most half the evaluations NSGA-II needs (pymoo
+/// 0.6.2, population 50, median of seeds 1-10, same scoring: BNH 201, SRN 474, TNK 4472,
+/// CONSTR 1010). Measured (median / max over seeds 1-10): BNH 91 / 124, SRN 222 / 318,
+/// TNK 366 / 471, CONSTR 79 / 104; OSY 396 / 1303 (without the basin restarts 5 of the
+/// 10 seeds stayed at 84.4 % for 5000 evaluations). Budgets: about twice the worst seed.
+#[test]
+fn every_seed_reaches_98_percent() {
+    let cases = [
+        (test_problems::bnh(), 300, 100),
+        (test_problems::srn(), 700, 237),
+        (test_problems::tnk(), 1000, 2236),
+        (test_problems::osy(), 2500, 2500),
+        (test_problems::constr(), 300, 505),
+    ];
+    for (problem, budget, median_limit) in cases {
+        let counts = evaluations_to_floor(&problem, 1..=10, budget, 0.98);
+        let m = median(&counts);
+        assert!(
+            m <= median_limit,
+            "{}: median {m} evaluations to 98 %, limit {median_limit}",
+            problem.name
+        );
+    }
 }

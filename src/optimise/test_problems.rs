@@ -13,7 +13,10 @@
 //! Reference points: the nadir of the analytic front plus about a tenth of its range in
 //! each objective (rounded up), a common convention (e.g. ZDT1's (1.1, 1.1)).
 
+use std::sync::Mutex;
+
 use super::evaluation::{Category, Design, EvalState, Evaluation, Evaluator};
+use crate::interrupt::Interrupt;
 use crate::pareto::{dominates, hypervolume, non_dominated};
 
 /// Objectives and constraint values of a point.
@@ -123,6 +126,70 @@ impl Evaluator for AnalyticProblem {
             state: EvalState::Ok,
             details: (),
         }
+    }
+}
+
+/// An analytic problem that requests a stop (through [`Self::stop`], to be handed to
+/// [`crate::optimise::RunOptions::stop`]) once the feasible front of the evaluations it has
+/// made reaches a hypervolume against the problem's reference point: a run that has
+/// reached a target need not spend the rest of its budget. The evaluations under way
+/// when it does are completed, so a count taken afterwards with
+/// [`AnalyticProblem::evaluations_to_fraction`] is the one the full run would give.
+#[derive(Debug)]
+pub struct StopAtFraction {
+    problem: AnalyticProblem,
+    target: f64,
+    front: Mutex<Vec<Vec<f64>>>,
+    stop: Interrupt,
+}
+
+impl StopAtFraction {
+    /// `problem`, stopping once its front's hypervolume reaches `target`.
+    pub fn new(problem: AnalyticProblem, target: f64) -> Self {
+        Self {
+            problem,
+            target,
+            front: Mutex::new(Vec::new()),
+            stop: Interrupt::new(),
+        }
+    }
+
+    /// The stop flag it sets.
+    pub fn stop(&self) -> Interrupt {
+        self.stop.clone()
+    }
+}
+
+impl Evaluator for StopAtFraction {
+    type Details = ();
+
+    fn categories(&self) -> Vec<Category> {
+        self.problem.categories()
+    }
+
+    fn n_objectives(&self) -> usize {
+        self.problem.n_objectives()
+    }
+
+    fn n_constraints(&self) -> usize {
+        self.problem.n_constraints()
+    }
+
+    fn evaluate(&self, design: &Design) -> Evaluation<()> {
+        let e = self.problem.evaluate(design);
+        if e.is_feasible() {
+            if let Ok(mut front) = self.front.lock() {
+                let p = &e.objectives;
+                if !front.iter().any(|q| q == p || dominates(q, p)) {
+                    front.retain(|q| !dominates(p, q));
+                    front.push(p.clone());
+                    if hypervolume(&front, &self.problem.reference_point) >= self.target {
+                        self.stop.request();
+                    }
+                }
+            }
+        }
+        e
     }
 }
 

@@ -350,7 +350,10 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
             self.spawn(&mut rng);
             if self.settings.restart_subproblems > 0 {
                 for c in 0..self.categories.len() {
-                    explore[c] = self.spawn_restart(c, &fronts[c], &scalings[c], &mut rng);
+                    // No start qualified this batch: none will until the sample grows.
+                    if !explore[c] {
+                        explore[c] = self.spawn_restart(c, &fronts[c], &scalings[c], &mut rng);
+                    }
                 }
             }
             proposed.resize(self.subproblems.len(), false);
