@@ -8,11 +8,12 @@
 //! a budget of 5000 evaluations and no convergence stop; median, minimum and maximum over
 //! the seeds that reach it, and how many do. Each run stops once it has reached the
 //! fraction (the count is taken from the run's own evaluation order, so stopping changes
-//! nothing); a run on one thread, so the figures do not depend on the machine's cores.
-//! Beside it the NSGA-II figures (pymoo 0.6.2, population 50, median of the same seeds,
-//! same scoring) and the figures of the search before its basin restarts.
+//! nothing); each on one thread (the counts do not depend on the thread count, the
+//! times printed beside them do). Beside it the NSGA-II figures (pymoo 0.6.2, population
+//! 50, median of the same seeds, same scoring) and the figures of the search before its
+//! basin restarts and `min_decrease` (BENCHMARKS.md).
 //!
-//! `cargo bench --bench optimiser -- nomatch` prints the table alone (about a minute).
+//! `cargo bench --bench optimiser -- nomatch` prints the table alone (a few seconds).
 
 use std::hint::black_box;
 
@@ -29,15 +30,52 @@ const BUDGET: usize = 5000;
 /// Seeds run.
 const SEEDS: std::ops::RangeInclusive<u64> = 1..=10;
 
-/// Per problem: NSGA-II's median evaluations to the fraction (pymoo 0.6.2, population
-/// 50, seeds 1-10; `None`: not measured), and the search's median / min / max / seeds
-/// reaching it before the basin restarts (`None` in place of a figure: no seed reached).
-const COMPARED: [(&str, Option<usize>, [Option<usize>; 3], usize); 5] = [
-    ("BNH", Some(201), [Some(121), Some(93), Some(228)], 10),
-    ("SRN", Some(474), [Some(273), Some(245), Some(560)], 10),
-    ("TNK", Some(4472), [Some(429), Some(378), Some(750)], 10),
-    ("OSY", None, [Some(670), Some(441), Some(720)], 5),
-    ("CONSTR", Some(1010), [Some(100), Some(78), Some(118)], 10),
+/// One problem's figures to compare with.
+struct Compared {
+    /// The problem's name.
+    name: &'static str,
+    /// NSGA-II's median evaluations to the fraction (pymoo 0.6.2, population 50, seeds
+    /// 1-10; `None`: not measured).
+    nsga: Option<usize>,
+    /// The search's median / min / max before its basin restarts, over the seeds that
+    /// reached the fraction.
+    before: [usize; 3],
+    /// Seeds that reached it before.
+    before_seeds: usize,
+}
+
+/// The figures to compare with, per problem.
+const COMPARED: [Compared; 5] = [
+    Compared {
+        name: "BNH",
+        nsga: Some(201),
+        before: [121, 93, 228],
+        before_seeds: 10,
+    },
+    Compared {
+        name: "SRN",
+        nsga: Some(474),
+        before: [273, 245, 560],
+        before_seeds: 10,
+    },
+    Compared {
+        name: "TNK",
+        nsga: Some(4472),
+        before: [429, 378, 750],
+        before_seeds: 10,
+    },
+    Compared {
+        name: "OSY",
+        nsga: None,
+        before: [670, 441, 720],
+        before_seeds: 5,
+    },
+    Compared {
+        name: "CONSTR",
+        nsga: Some(1010),
+        before: [100, 78, 118],
+        before_seeds: 10,
+    },
 ];
 
 /// Evaluations to the fraction of each seed's run (`None`: not within the budget).
@@ -108,10 +146,14 @@ fn reach_table() {
         eprintln!("{}: {:.1} s", problem.name, started.elapsed().as_secs_f64());
         let reached: Vec<usize> = per_seed.iter().flatten().copied().collect();
         let [median, min, max] = summary(&reached);
-        let (nsga, before, before_seeds) = COMPARED
-            .iter()
-            .find(|c| c.0 == problem.name)
-            .map_or((None, [None; 3], 0), |c| (c.1, c.2, c.3));
+        let Some(compared) = COMPARED.iter().find(|c| c.name == problem.name) else {
+            continue;
+        };
+        let (nsga, before, before_seeds) = (
+            compared.nsga,
+            compared.before.map(Some),
+            compared.before_seeds,
+        );
         println!(
             "| {} | {} | {} / {} / {} | {before_seeds} | {} / {} / {} | {} | {} |",
             problem.name,

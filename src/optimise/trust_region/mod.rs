@@ -398,7 +398,10 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
         }
         let first_exploration = designs.len();
         for (c, wanted) in explore.iter().enumerate() {
-            if let Some(d) = wanted.then(|| self.exploration_design(c, &mut rng)).flatten() {
+            if let Some(d) = wanted
+                .then(|| self.exploration_design(c, &mut rng))
+                .flatten()
+            {
                 designs.push(d);
                 owners.push(None);
             }

@@ -52,12 +52,12 @@ pub const EXPLORATION_CANDIDATES: usize = 200;
 /// `Γ(1 + n/2)` for a whole number `n` (by `Γ(x + 1) = x Γ(x)` from `Γ(1) = 1` or
 /// `Γ(1/2) = √π`).
 fn gamma_one_plus_half(n: usize) -> f64 {
-    let mut x = if n % 2 == 0 {
+    let mut x = if n.is_multiple_of(2) {
         1.0
     } else {
         std::f64::consts::PI.sqrt()
     };
-    let mut a = if n % 2 == 0 { 1.0 } else { 0.5 };
+    let mut a = if n.is_multiple_of(2) { 1.0 } else { 0.5 };
     let target = 1.0 + n as f64 / 2.0;
     while a < target - 1e-9 {
         x *= a;
@@ -130,10 +130,12 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
                 if i == primary {
                     continue;
                 }
-                let (lo, hi) = front.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, k| {
-                    let v = self.log[*k].1.objectives[i];
-                    (a.0.min(v), a.1.max(v))
-                });
+                let (lo, hi) = front
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |a, k| {
+                        let v = self.log[*k].1.objectives[i];
+                        (a.0.min(v), a.1.max(v))
+                    });
                 *b = Some(lo + rng.random::<f64>() * (hi - lo));
             }
         }
@@ -141,15 +143,15 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
     }
 
     /// The MLSL start (see the module documentation), if any.
-    fn restart_start(
-        &self,
-        c: usize,
-        sub: &EpsilonConstraint,
-        scaling: &Scaling,
-    ) -> Option<usize> {
+    fn restart_start(&self, c: usize, sub: &EpsilonConstraint, scaling: &Scaling) -> Option<usize> {
         let cat = &self.categories[c];
         let penalty = self.settings.penalty;
-        let samples: Vec<usize> = self.samples.iter().copied().filter(|i| self.log[*i].0.category == c).collect();
+        let samples: Vec<usize> = self
+            .samples
+            .iter()
+            .copied()
+            .filter(|i| self.log[*i].0.category == c)
+            .collect();
         let r = critical_distance(cat.dimension(), samples.len());
         let members = &self.by_category[c];
         let unit = |i: usize| cat.to_unit(&self.log[i].0.x);

@@ -142,7 +142,11 @@ impl<D: Clone + Send + Sync + Serialize + DeserializeOwned> MultiObjectiveTrustR
             primary.value / scaling.objectives[sub.scalarisation.primary] + solution.objective;
         let predicted = model_merit_at_centre - model_merit;
         let step_norm = step.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        if predicted <= self.settings.min_decrease.max(1e-9 * (1.0 + centre_merit.abs()))
+        if predicted
+            <= self
+                .settings
+                .min_decrease
+                .max(1e-9 * (1.0 + centre_merit.abs()))
             || step_norm < 1e-3 * self.settings.min_radius
         {
             self.subproblems[s].active = false;
