@@ -13,8 +13,11 @@
 //! Reference points: the nadir of the analytic front plus about a tenth of its range in
 //! each objective (rounded up), a common convention (e.g. ZDT1's (1.1, 1.1)).
 
+use std::sync::Mutex;
+
 use super::evaluation::{Category, Design, EvalState, Evaluation, Evaluator};
-use crate::pareto::{hypervolume, non_dominated};
+use crate::interrupt::Interrupt;
+use crate::pareto::{dominates, hypervolume, non_dominated};
 
 /// Objectives and constraint values of a point.
 pub type ProblemFunction = fn(&[f64]) -> (Vec<f64>, Vec<f64>);
@@ -63,6 +66,33 @@ impl AnalyticProblem {
     pub fn analytic_hypervolume(&self) -> f64 {
         hypervolume(&self.analytic_front(20_001), &self.reference_point)
     }
+
+    /// The number of evaluations after which the feasible front of the evaluations made so
+    /// far (in the order made) first reaches `fraction` of `exact` (the analytic
+    /// hypervolume) against [`Self::reference_point`]; `None` if it never does.
+    pub fn evaluations_to_fraction<D>(
+        &self,
+        evaluations: &[(Design, Evaluation<D>)],
+        exact: f64,
+        fraction: f64,
+    ) -> Option<usize> {
+        let mut front: Vec<Vec<f64>> = Vec::new();
+        for (k, (_, e)) in evaluations.iter().enumerate() {
+            if !e.is_feasible() {
+                continue;
+            }
+            let p = &e.objectives;
+            if front.iter().any(|q| q == p || dominates(q, p)) {
+                continue;
+            }
+            front.retain(|q| !dominates(p, q));
+            front.push(p.clone());
+            if hypervolume(&front, &self.reference_point) >= fraction * exact {
+                return Some(k + 1);
+            }
+        }
+        None
+    }
 }
 
 impl Evaluator for AnalyticProblem {
@@ -96,6 +126,70 @@ impl Evaluator for AnalyticProblem {
             state: EvalState::Ok,
             details: (),
         }
+    }
+}
+
+/// An analytic problem that requests a stop (through [`Self::stop`], to be handed to
+/// [`crate::optimise::RunOptions::stop`]) once the feasible front of the evaluations it has
+/// made reaches a hypervolume against the problem's reference point: a run that has
+/// reached a target need not spend the rest of its budget. The evaluations under way
+/// when it does are completed, so a count taken afterwards with
+/// [`AnalyticProblem::evaluations_to_fraction`] is the one the full run would give.
+#[derive(Debug)]
+pub struct StopAtFraction {
+    problem: AnalyticProblem,
+    target: f64,
+    front: Mutex<Vec<Vec<f64>>>,
+    stop: Interrupt,
+}
+
+impl StopAtFraction {
+    /// `problem`, stopping once its front's hypervolume reaches `target`.
+    pub fn new(problem: AnalyticProblem, target: f64) -> Self {
+        Self {
+            problem,
+            target,
+            front: Mutex::new(Vec::new()),
+            stop: Interrupt::new(),
+        }
+    }
+
+    /// The stop flag it sets.
+    pub fn stop(&self) -> Interrupt {
+        self.stop.clone()
+    }
+}
+
+impl Evaluator for StopAtFraction {
+    type Details = ();
+
+    fn categories(&self) -> Vec<Category> {
+        self.problem.categories()
+    }
+
+    fn n_objectives(&self) -> usize {
+        self.problem.n_objectives()
+    }
+
+    fn n_constraints(&self) -> usize {
+        self.problem.n_constraints()
+    }
+
+    fn evaluate(&self, design: &Design) -> Evaluation<()> {
+        let e = self.problem.evaluate(design);
+        if e.is_feasible() {
+            if let Ok(mut front) = self.front.lock() {
+                let p = &e.objectives;
+                if !front.iter().any(|q| q == p || dominates(q, p)) {
+                    front.retain(|q| !dominates(p, q));
+                    front.push(p.clone());
+                    if hypervolume(&front, &self.problem.reference_point) >= self.target {
+                        self.stop.request();
+                    }
+                }
+            }
+        }
+        e
     }
 }
 

@@ -81,6 +81,14 @@ pub struct OptimiserInput {
     /// Shortest gap of the normalised front that gets a new subproblem, fraction.
     /// Default 1e-3.
     pub min_gap: f64,
+    /// Smallest decrease of its merit a subproblem's model must predict for a further
+    /// step, fraction of the front's range of the objective it minimises. Default 1e-3.
+    pub min_decrease: f64,
+    /// Basin restarts run side by side per actuator, count: once an actuator's anchors
+    /// have converged, up to this many subproblems at a time start outside every basin
+    /// searched so far (multi-level single linkage, with space-filling exploration designs
+    /// where no start qualifies); 0 disables them. Default 2.
+    pub restart_subproblems: usize,
 }
 
 impl Default for OptimiserInput {
@@ -99,6 +107,8 @@ impl Default for OptimiserInput {
             min_radius: search.min_radius,
             penalty: search.penalty,
             min_gap: search.min_gap,
+            min_decrease: search.min_decrease,
+            restart_subproblems: search.restart_subproblems,
         }
     }
 }
@@ -117,6 +127,8 @@ impl OptimiserInput {
                 penalty: self.penalty,
                 min_gap: self.min_gap,
                 reference_point: None,
+                min_decrease: self.min_decrease,
+                restart_subproblems: self.restart_subproblems,
             },
             limits: StopLimits {
                 max_evaluations: self.max_evaluations,
@@ -147,6 +159,13 @@ impl OptimiserInput {
                 v.fail(key, "a count of 1 to 1000", value);
             }
         }
+        if self.restart_subproblems > 1000 {
+            v.fail(
+                "restart_subproblems",
+                "a count of 0 to 1000",
+                self.restart_subproblems,
+            );
+        }
         v.non_negative("max_wall_time_s", self.max_wall_time_s, "s");
         v.non_negative(
             "convergence_tolerance",
@@ -171,6 +190,7 @@ impl OptimiserInput {
         }
         v.positive("penalty", self.penalty, "(dimensionless)");
         v.in_range("min_gap", self.min_gap, 0.0, 1.0, "(fraction)");
+        v.in_range("min_decrease", self.min_decrease, 0.0, 1.0, "(fraction)");
     }
 }
 
