@@ -27,11 +27,20 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let p = &loaded.problem;
     let band_top = modal_band_top(p.radiation.band_hz[1], p.design.frequency_hz[1]);
     let text = modal_file::read_modal_text(&loaded)?;
-    let model =
-        WheelModel::from_input(&p.wheel, text.as_deref(), band_top, &[]).map_err(|e| match e {
-            WheelError::File(e) => CliError::Input(e.locate(&loaded)),
-            other => CliError::Failure(other.to_string()),
-        })?;
+    // A cached model's wheel is this one where its band top is the same (the model's is
+    // the problem's highest frequency, uncapped).
+    let cached = (band_top == p.highest_frequency())
+        .then(|| super::cached_model(&loaded))
+        .flatten();
+    let model = match cached {
+        Some(model) => model.wheel,
+        None => WheelModel::from_input(&p.wheel, text.as_deref(), band_top, &[]).map_err(
+            |e| match e {
+                WheelError::File(e) => CliError::Input(e.locate(&loaded)),
+                other => CliError::Failure(other.to_string()),
+            },
+        )?,
+    };
     if let Some(path) = &args.csv {
         let text = modal_file::write(&model.to_table());
         dither_opt::report::single_file::write_atomically(path, text.as_bytes())

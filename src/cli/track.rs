@@ -29,7 +29,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let imported = receptance_file::load(&loaded)?;
     let band = fit_band(p);
     let start = std::time::Instant::now();
-    let model = TrackModel::build(&p.track, imported.as_ref(), band, None).map_err(failure)?;
+    // A cached model's track is this one (same input, band and no actuator spring).
+    let model = match super::cached_model(&loaded) {
+        Some(model) => model.track,
+        None => TrackModel::build(&p.track, imported.as_ref(), band, None).map_err(failure)?,
+    };
     let build_seconds = start.elapsed().as_secs_f64();
     let t = &p.track;
     let pp_v = pinned_pinned_from_fe(t, Direction::Vertical(t.vertical), [400.0, 2500.0], 300)

@@ -155,7 +155,7 @@ impl Model {
             return Ok((Model::build(loaded)?, CacheOutcome::Off));
         };
         let key = cache_key(loaded)?;
-        let file = SealedFile::new(dir.join(format!("{}.model", &key[..32])), MAGIC);
+        let file = entry_file(dir, &key);
         let path = file.path().to_path_buf();
         let problem = match file.read() {
             Ok(Some(payload)) => match decode(&payload, &key) {
@@ -182,6 +182,24 @@ impl Model {
         };
         Ok((model, outcome))
     }
+}
+
+impl Model {
+    /// The model of `loaded` if `cache` holds a whole entry for it; never builds. For the
+    /// commands that need one component only (`modes`, `track`): they take it from an
+    /// entry where there is one, and build just that component otherwise.
+    pub fn cached(loaded: &LoadedProblem, cache: &BuildCache) -> Option<Model> {
+        let dir = cache.dir()?;
+        let key = cache_key(loaded).ok()?;
+        let payload = entry_file(dir, &key).read().ok()??;
+        decode(&payload, &key)
+            .ok()
+            .map(|components| assemble(loaded, components))
+    }
+}
+
+fn entry_file(dir: &Path, key: &str) -> SealedFile {
+    SealedFile::new(dir.join(format!("{}.model", &key[..32])), MAGIC)
 }
 
 /// The entry's key (module doc), lower-case hex.
