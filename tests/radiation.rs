@@ -560,14 +560,14 @@ fn case_study_receiver_in_wheel_coordinates() {
     let loaded = LoadedProblem::case_study().unwrap();
     let input = &loaded.problem.radiation;
     let rolling_radius = loaded.problem.wheel.rolling_radius;
-    let r = input.receiver(rolling_radius);
+    let r = dither_opt::radiation::Receiver::from_input(input, rolling_radius);
     // Paper Sec 2: 7.5 m from the track centre, 1.5 m above the rail head; face 0.75 m
     // out; wheel centre one rolling radius (0.46 m) above the rail head.
     let expected = [0.0, 7.5 - 0.75, 1.5 - 0.46];
     for (a, b) in r.position.iter().zip(expected) {
         assert!((a - b).abs() < 1e-12, "{:?}", r.position);
     }
-    assert_eq!(input.air(), Air::default());
+    assert_eq!(Air::from_input(input), Air::default());
     // ISO 3095 default height when the key is left out.
     let default = RadiationInput::default();
     assert_eq!(default.receiver_height, 1.2);
@@ -588,7 +588,7 @@ fn case_study_receiver_in_wheel_coordinates() {
         0.1,
         0.46,
         &r,
-        &input.air(),
+        &Air::from_input(input),
         200e3,
         5000.0,
     )
@@ -606,13 +606,12 @@ fn radiation_section_parses_weighting_and_mesh() {
     assert_eq!((input.rings, input.segments), (Some(40), Some(300)));
     assert_eq!(input.lateral_distance, 7.5);
     // The file's mesh is used where given; the band top sets the rest.
-    let mesh = input.mesh(0.1, 0.46, 2).unwrap();
+    let mesh = FaceMesh::from_input(&input, 0.1, 0.46, 2).unwrap();
     assert_eq!((mesh.rings(), mesh.segments()), (40, 300));
-    let auto = RadiationInput::default().mesh(0.1, 0.46, 2).unwrap();
+    let auto = FaceMesh::from_input(&RadiationInput::default(), 0.1, 0.46, 2).unwrap();
     assert!(auto.largest_element_size() < 343.0 / (6.0 * 12_500.0));
-    let rad = input
-        .radiator(&[rigid(0.1, 0.46, 2)], 0.1, 0.46, 0.46, 48e3)
-        .unwrap();
+    let rad =
+        Radiator::from_input(&input, &[rigid(0.1, 0.46, 2)], &[], [0.1, 0.46], 0.46, 48e3).unwrap();
     assert_eq!(rad.mesh(), &mesh);
     assert!(toml::from_str::<RadiationInput>("weighting = \"C\"").is_err());
     assert!(toml::from_str::<RadiationInput>("distance = 7.5").is_err());

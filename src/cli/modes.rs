@@ -34,12 +34,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         .flatten();
     let model = match cached {
         Some(model) => model.wheel,
-        None => WheelModel::from_input(&p.wheel, text.as_deref(), band_top, &[]).map_err(
-            |e| match e {
-                WheelError::File(e) => CliError::Input(e.locate(&loaded)),
-                other => CliError::Failure(other.to_string()),
-            },
-        )?,
+        None => {
+            WheelModel::from_input(&p.wheel, text.as_deref(), band_top, &[]).map_err(
+                |e| match e {
+                    WheelError::File(e) => CliError::Input(e.locate(&loaded)),
+                    other => CliError::Failure(other.to_string()),
+                },
+            )?
+        }
     };
     if let Some(path) = &args.csv {
         let text = modal_file::write(&model.to_table());

@@ -602,7 +602,7 @@ fn squeal_power_estimate(
     contact_velocity: f64,
 ) -> Option<PowerEstimate> {
     let w = &model.wheel.modes[mode];
-    let air = model.loaded.problem.radiation.air();
+    let air = dither_opt::radiation::Air::from_input(&model.loaded.problem.radiation);
     let rho_c = air.density * air.speed_of_sound;
     let f = w.natural_frequency;
     let omega = w.omega();

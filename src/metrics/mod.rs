@@ -87,6 +87,22 @@ pub struct MetricsSettings {
     pub dither_tone: DitherTone,
 }
 
+impl MetricsSettings {
+    /// The settings of the problem's `[radiation]` section, with the FFT `window` of
+    /// `[simulation]`.
+    pub fn from_input(
+        input: &crate::problem::radiation::RadiationInput,
+        window: impl Into<Window>,
+    ) -> MetricsSettings {
+        MetricsSettings {
+            band_hz: input.band_hz,
+            window: window.into(),
+            squeal_prominence_db: input.squeal_prominence_db,
+            dither_tone: input.dither_tone,
+        }
+    }
+}
+
 impl Default for MetricsSettings {
     fn default() -> Self {
         Self {

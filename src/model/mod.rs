@@ -210,7 +210,7 @@ impl Model {
             listener,
             actuators,
             settings,
-            metrics: p.radiation.metrics_settings(p.simulation.window),
+            metrics: MetricsSettings::from_input(&p.radiation, p.simulation.window),
             tracking_factor: 1.0,
         })
     }
@@ -306,11 +306,11 @@ fn radiator_for(
     let faces: Vec<ModeFace> = wheel.modes.iter().map(mode_face).collect();
     // sin(n theta) partners radiate with their own angular shape.
     let members: Vec<_> = wheel.modes.iter().map(|m| m.member).collect();
-    p.radiation.radiator_with_members(
+    Radiator::from_input(
+        &p.radiation,
         &faces,
         &members,
-        wheel.face_inner_radius,
-        wheel.face_outer_radius,
+        [wheel.face_inner_radius, wheel.face_outer_radius],
         wheel.rolling_radius,
         sample_rate,
     )
@@ -331,7 +331,7 @@ fn far_field_for(
         &members,
         wheel.face_inner_radius,
         wheel.face_outer_radius,
-        &p.radiation.air(),
+        &crate::radiation::Air::from_input(&p.radiation),
         p.radiation.band_hz[1],
     )?;
     match (&wheel.boundary, p.listener.wheel_radiation) {
@@ -339,7 +339,7 @@ fn far_field_for(
             WheelFarField::Bem(crate::radiation::wheel_bem::WheelBemFarField::new(
                 boundary,
                 &wheel.modes,
-                &p.radiation.air(),
+                &crate::radiation::Air::from_input(&p.radiation),
                 &crate::radiation::wheel_bem::WheelBemSettings::default(),
                 baffled,
             )?),

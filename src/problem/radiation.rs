@@ -2,17 +2,14 @@
 //! Sec 8).
 //!
 //! The receiver is given as an engineer measures it (ISO 3095:2013 pass-by position): lateral
-//! distance from the track centre line and height above the rail head. [`RadiationInput::
-//! receiver`] turns it into the wheel-centre coordinates of [`crate::radiation`].
+//! distance from the track centre line and height above the rail head;
+//! [`crate::radiation::Receiver::from_input`] turns it into the wheel-centre coordinates of
+//! [`crate::radiation`]. Schema only: the radiation components build themselves from it.
 
 use serde::{Deserialize, Serialize};
 
 use super::Validator;
-use crate::metrics::{
-    DitherTone, MetricsSettings, Weighting, Window, DEFAULT_SQUEAL_PROMINENCE_DB,
-};
-use crate::radiation::{Air, FaceMesh, ModeFace, RadiationError, Radiator, Receiver};
-use crate::wheel::PairMember;
+use crate::metrics::{DitherTone, Weighting, DEFAULT_SQUEAL_PROMINENCE_DB};
 
 /// The radiation section of the problem file.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -112,105 +109,6 @@ impl Default for RadiationInput {
 }
 
 impl RadiationInput {
-    /// The receiver in wheel-centre coordinates (x along the track, y lateral from the
-    /// radiating face towards the receiver, z up), for a wheel whose centre is
-    /// `rolling_radius` (m) above the rail head.
-    pub fn receiver(&self, rolling_radius: f64) -> Receiver {
-        Receiver {
-            position: [
-                self.along_track_offset,
-                self.lateral_distance - self.wheel_lateral_position,
-                self.receiver_height - rolling_radius,
-            ],
-        }
-    }
-
-    /// The air.
-    pub fn air(&self) -> Air {
-        Air {
-            density: self.air_density,
-            speed_of_sound: self.speed_of_sound,
-        }
-    }
-
-    /// The face mesh for an annular face `inner_radius ..= outer_radius` (m) and modes up
-    /// to `max_nodal_diameters`: automatic for the band top (`band_hz[1]`), with `rings`
-    /// and `segments` taken from the file where given.
-    pub fn mesh(
-        &self,
-        inner_radius: f64,
-        outer_radius: f64,
-        max_nodal_diameters: u32,
-    ) -> Result<FaceMesh, RadiationError> {
-        let auto = FaceMesh::automatic(
-            inner_radius,
-            outer_radius,
-            &self.air(),
-            self.band_hz[1],
-            max_nodal_diameters,
-        )?;
-        FaceMesh::new(
-            inner_radius,
-            outer_radius,
-            self.rings.unwrap_or(auto.rings()),
-            self.segments.unwrap_or(auto.segments()),
-        )
-    }
-
-    /// The radiator of this section for the wheel's face modes (`faces`, in the order of
-    /// the modal accelerations), its radiating face `inner_radius ..= outer_radius` (m),
-    /// its `rolling_radius` (m) and the simulation's `sample_rate` (Hz).
-    pub fn radiator(
-        &self,
-        faces: &[ModeFace],
-        inner_radius: f64,
-        outer_radius: f64,
-        rolling_radius: f64,
-        sample_rate: f64,
-    ) -> Result<Radiator, RadiationError> {
-        self.radiator_with_members(
-            faces,
-            &[],
-            inner_radius,
-            outer_radius,
-            rolling_radius,
-            sample_rate,
-        )
-    }
-
-    /// [`RadiationInput::radiator`] with each mode's pair member (`members[m]` = sin: the
-    /// partner's face W(r) sin(n theta); shorter than `faces`: the rest are cos members).
-    pub fn radiator_with_members(
-        &self,
-        faces: &[ModeFace],
-        members: &[PairMember],
-        inner_radius: f64,
-        outer_radius: f64,
-        rolling_radius: f64,
-        sample_rate: f64,
-    ) -> Result<Radiator, RadiationError> {
-        let max_n = faces.iter().map(|f| f.nodal_diameters).max().unwrap_or(0);
-        let mesh = self.mesh(inner_radius, outer_radius, max_n)?;
-        Radiator::with_mesh_members(
-            faces,
-            members,
-            mesh,
-            &self.receiver(rolling_radius),
-            &self.air(),
-            sample_rate,
-        )
-    }
-
-    /// Settings of the acoustic metrics, with the FFT `window` of `[simulation]`.
-    pub fn metrics_settings(&self, window: impl Into<Window>) -> MetricsSettings {
-        MetricsSettings {
-            band_hz: self.band_hz,
-            window: window.into(),
-            squeal_prominence_db: self.squeal_prominence_db,
-            dither_tone: self.dither_tone,
-        }
-    }
-
     pub(super) fn validate(&self, v: &mut Validator) {
         v.increasing_range("band_hz", self.band_hz[0], self.band_hz[1], "Hz");
         if self.band_hz[0].is_finite() && self.band_hz[0] <= 0.0 {

@@ -52,6 +52,7 @@
 pub mod bem;
 mod convolve;
 pub mod far_field;
+mod from_input;
 mod mesh;
 pub mod passby;
 pub mod rail;

@@ -173,7 +173,7 @@ impl Listener {
     ) -> Result<Self, RadiationError> {
         let l = &problem.listener;
         let r = &problem.radiation;
-        let air = r.air();
+        let air = crate::radiation::Air::from_input(r);
         let geometry = PassByGeometry {
             speed: problem.operating.speed(),
             air,

@@ -9,9 +9,9 @@
 //! limit has converged. (For small systems the dense route - Cholesky of M, L^-1 K L^-T,
 //! symmetric eigen, x = L^-T y - is the reference of the unit test.)
 
+use faer::linalg::matmul::matmul;
 use faer::linalg::solvers::SolveCore;
 use faer::sparse::{SparseColMat, Triplet};
-use faer::linalg::matmul::matmul;
 use faer::{Accum, Conj, Mat, MatMut, MatRef, Par, Side};
 use nalgebra::{DMatrix, SymmetricEigen};
 
