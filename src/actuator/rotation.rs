@@ -170,100 +170,125 @@ impl PatchRotation {
 
     /// The stepper that gives every input at t = 0, h, 2h, .. (`time_step` h in s).
     pub fn stepper(&self, time_step: f64) -> RotationStepper {
-        let mut orders: Vec<u32> = self.inputs.iter().map(|i| i.nodal_diameters).collect();
-        orders.sort_unstable();
-        orders.dedup();
-        let harmonics = orders
-            .iter()
-            .map(|&n| {
-                let rate = f64::from(n) * self.angular_speed;
-                let (s, c) = (rate * time_step).sin_cos();
-                Harmonic {
-                    rate,
-                    phasor: [1.0, 0.0],
-                    step: [c, s],
-                }
-            })
-            .collect();
-        let inputs = self
-            .inputs
-            .iter()
-            .map(|i| Entry {
-                mode: i.mode,
-                harmonic: orders.partition_point(|&n| n < i.nodal_diameters),
-                cos: i.cos,
-                sin: i.sin,
-            })
-            .collect();
-        RotationStepper {
-            harmonics,
-            inputs,
+        let n = self.inputs.len();
+        let mut stepper = RotationStepper {
+            mode: Vec::with_capacity(n),
+            cos: Vec::with_capacity(n),
+            sin: Vec::with_capacity(n),
+            rate: Vec::with_capacity(n),
+            phasor_cos: vec![1.0; n],
+            phasor_sin: vec![0.0; n],
+            step_cos: Vec::with_capacity(n),
+            step_sin: Vec::with_capacity(n),
+            gains: vec![0.0; n],
             time_step,
             steps: 0,
+        };
+        for i in &self.inputs {
+            let rate = f64::from(i.nodal_diameters) * self.angular_speed;
+            let (s, c) = (rate * time_step).sin_cos();
+            stepper.mode.push(i.mode);
+            stepper.cos.push(i.cos);
+            stepper.sin.push(i.sin);
+            stepper.rate.push(rate);
+            stepper.step_cos.push(c);
+            stepper.step_sin.push(s);
         }
+        stepper.update_gains();
+        stepper
     }
 }
 
-#[derive(Debug, Clone, Copy)]
-struct Harmonic {
-    /// n Omega, rad/s.
-    rate: f64,
-    /// e^{i n Omega t} at the current step: (cos, sin).
-    phasor: [f64; 2],
-    /// e^{i n Omega h}.
-    step: [f64; 2],
-}
-
-#[derive(Debug, Clone, Copy)]
-struct Entry {
-    mode: usize,
-    harmonic: usize,
-    cos: f64,
-    sin: f64,
-}
-
 /// Steps the rotating inputs along the integrator's time grid without allocating.
+///
+/// Each entry carries its own phasor e^{i n Omega t} (structure of arrays, so that a step is
+/// one element-wise pass the compiler vectorises). Entries of the same order n start from
+/// the same (1, 0), advance by the same e^{i n Omega h} with the same operations and are
+/// reset from the same `sin_cos(n Omega t)`, so their phasors are bit for bit the one
+/// phasor per order of the closed form's recurrence.
 #[derive(Debug, Clone)]
 pub struct RotationStepper {
-    harmonics: Vec<Harmonic>,
-    inputs: Vec<Entry>,
+    /// Wheel mode of each entry.
+    mode: Vec<usize>,
+    /// Input per volt on cos(n Omega t) and on sin(n Omega t) of each entry.
+    cos: Vec<f64>,
+    sin: Vec<f64>,
+    /// n Omega of each entry, rad/s.
+    rate: Vec<f64>,
+    /// e^{i n Omega t} of each entry at the current step: cos and sin parts.
+    phasor_cos: Vec<f64>,
+    phasor_sin: Vec<f64>,
+    /// e^{i n Omega h} of each entry.
+    step_cos: Vec<f64>,
+    step_sin: Vec<f64>,
+    /// Input per volt of each entry at the current step.
+    gains: Vec<f64>,
     time_step: f64,
     steps: u64,
 }
 
 impl RotationStepper {
+    fn update_gains(&mut self) {
+        let n = self.gains.len();
+        let (cos, sin) = (&self.cos[..n], &self.sin[..n]);
+        let (pc, ps) = (&self.phasor_cos[..n], &self.phasor_sin[..n]);
+        for (i, g) in self.gains.iter_mut().enumerate() {
+            *g = cos[i] * pc[i] + sin[i] * ps[i];
+        }
+    }
+
     /// Calls `apply(mode, input per volt)` for every driven mode at the current time.
     #[inline]
     pub fn current(&self, mut apply: impl FnMut(usize, f64)) {
-        for e in &self.inputs {
-            let [c, s] = self.harmonics[e.harmonic].phasor;
-            apply(e.mode, e.cos * c + e.sin * s);
+        for (&mode, &g) in self.mode.iter().zip(&self.gains) {
+            apply(mode, g);
         }
     }
 
     /// Moves one step on and calls `apply(mode, input per volt)` for every driven mode.
     #[inline]
     pub fn advance(&mut self, apply: impl FnMut(usize, f64)) {
+        self.step();
+        self.current(apply);
+    }
+
+    /// Moves one step on; the inputs are then [`RotationStepper::gains`].
+    #[inline]
+    pub fn step(&mut self) {
         self.steps += 1;
+        let n = self.gains.len();
         if self.steps.is_multiple_of(RESYNC_STEPS) {
             let t = self.steps as f64 * self.time_step;
-            for h in &mut self.harmonics {
-                let (s, c) = (h.rate * t).sin_cos();
-                h.phasor = [c, s];
+            for i in 0..n {
+                let (s, c) = (self.rate[i] * t).sin_cos();
+                self.phasor_cos[i] = c;
+                self.phasor_sin[i] = s;
             }
         } else {
-            for h in &mut self.harmonics {
-                let [c, s] = h.phasor;
-                let [cr, sr] = h.step;
-                h.phasor = [c * cr - s * sr, s * cr + c * sr];
+            let (cr, sr) = (&self.step_cos[..n], &self.step_sin[..n]);
+            let (pc, ps) = (&mut self.phasor_cos[..n], &mut self.phasor_sin[..n]);
+            for i in 0..n {
+                let (c, s) = (pc[i], ps[i]);
+                pc[i] = c * cr[i] - s * sr[i];
+                ps[i] = s * cr[i] + c * sr[i];
             }
         }
-        self.current(apply);
+        self.update_gains();
+    }
+
+    /// The wheel mode of each entry, in entry order.
+    pub fn entry_modes(&self) -> &[usize] {
+        &self.mode
+    }
+
+    /// Input per volt of each entry at the current step, in entry order.
+    pub fn gains(&self) -> &[f64] {
+        &self.gains
     }
 
     /// Calls `mark(mode)` for every driven mode.
     pub fn modes(&self, mut mark: impl FnMut(usize)) {
-        self.inputs.iter().for_each(|e| mark(e.mode));
+        self.mode.iter().for_each(|&m| mark(m));
     }
 
     /// Time of the current step, s.

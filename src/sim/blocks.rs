@@ -148,6 +148,45 @@ impl Body {
         ])
     }
 
+    /// The dither sensitivity factors of block `j` (those [`Body::set_dither`] returns),
+    /// `None` if `j` is not a block.
+    pub fn dither_factors(&self, j: usize) -> Option<[f64; 3]> {
+        if j >= self.len {
+            return None;
+        }
+        let k = &self.k;
+        Some([
+            k.lateral[j] * k.gamma_end[1][j],
+            k.vertical[j] * k.gamma_end[0][j],
+            k.lateral[j] * k.gamma_end[0][j],
+        ])
+    }
+
+    /// Sets the dither inputs of rotating patches: block `blocks[i]` takes `gains[i]`
+    /// (every index a block, as [`Body::dither_factors`] checked), and returns the three
+    /// dither sensitivities, `fixed` plus `factors[i] * gains[i]` added in list order (what
+    /// [`Body::set_dither`] per block and the caller's sums give, in one pass).
+    pub fn set_rotating_dither(
+        &mut self,
+        blocks: &[usize],
+        factors: &[[f64; 3]],
+        gains: &[f64],
+        fixed: [f64; 3],
+    ) -> [f64; 3] {
+        let dither = &mut self.k.dither[..self.len];
+        let mut sums = fixed;
+        let mut any = false;
+        for ((&j, f), &g) in blocks.iter().zip(factors).zip(gains) {
+            dither[j] = g;
+            any |= g != 0.0;
+            sums[0] += f[0] * g;
+            sums[1] += f[1] * g;
+            sums[2] += f[2] * g;
+        }
+        self.dithered |= any;
+        sums
+    }
+
     /// The three dither sensitivities (vel_lat, disp_vert, disp_lat) summed in block order
     /// over the current dither inputs.
     pub fn dither_sensitivities(&self) -> [f64; 3] {

@@ -30,23 +30,53 @@ use super::system::CoupledSystem;
 use crate::actuator::{PatchRotation, RotationStepper};
 use crate::contact::{FrictionLaw, FrictionMemory};
 
+/// The rotating patch inputs as the wheel's blocks take them: the stepper's entries that
+/// are blocks of the wheel, each with its block and dither sensitivity factors (constant
+/// over the run, so computed once).
+struct RotatingInputs {
+    stepper: RotationStepper,
+    /// Entry indices into the stepper's gains, their blocks and factors.
+    entries: Vec<usize>,
+    blocks: Vec<usize>,
+    factors: Vec<[f64; 3]>,
+    /// Gains of the listed entries (contiguous, in list order).
+    gains: Vec<f64>,
+}
+
+impl RotatingInputs {
+    fn new(stepper: RotationStepper, wheel: &Body) -> Self {
+        let mut entries = Vec::new();
+        let mut blocks = Vec::new();
+        let mut factors = Vec::new();
+        for (e, &j) in stepper.entry_modes().iter().enumerate() {
+            if let Some(f) = wheel.dither_factors(j) {
+                entries.push(e);
+                blocks.push(j);
+                factors.push(f);
+            }
+        }
+        let gains = vec![0.0; entries.len()];
+        Self {
+            stepper,
+            entries,
+            blocks,
+            factors,
+            gains,
+        }
+    }
+}
+
 /// Moves the rotating patch inputs one step on: each listed wheel block's input per volt and
 /// the dither sensitivities (`fixed`: the sums over the blocks not listed).
 #[inline]
-fn rotate_patches(
-    r: &mut RotationStepper,
-    wheel: &mut Body,
-    s: &mut Sensitivities,
-    fixed: [f64; 3],
-) {
-    let [mut vel_lat, mut disp_vert, mut disp_lat] = fixed;
-    r.advance(|j, g| {
-        if let Some([lat_gv, vert_gq, lat_gq]) = wheel.set_dither(j, g) {
-            vel_lat += lat_gv * g;
-            disp_vert += vert_gq * g;
-            disp_lat += lat_gq * g;
-        }
-    });
+fn rotate_patches(r: &mut RotatingInputs, wheel: &mut Body, s: &mut Sensitivities, fixed: [f64; 3]) {
+    r.stepper.step();
+    let all = r.stepper.gains();
+    for (g, &e) in r.gains.iter_mut().zip(&r.entries) {
+        *g = all[e];
+    }
+    let [vel_lat, disp_vert, disp_lat] =
+        wheel.set_rotating_dither(&r.blocks, &r.factors, &r.gains, fixed);
     s.vel_lat_dither = vel_lat;
     s.disp_vert_dither = disp_vert;
     s.disp_lat_dither = disp_lat;
@@ -85,14 +115,14 @@ pub fn simulate_with<F: FrictionLaw>(
     let h = settings.time_step();
     let mut wheel = Body::new(&system.wheel, h);
     let mut track = Body::new(&system.track, h);
-    let mut rotation = rotation.map(|r| r.stepper(h));
+    let mut rotation = rotation.map(|r| RotatingInputs::new(r.stepper(h), &wheel));
     let mut fixed_dither = [0.0; 3];
     if let Some(r) = rotation.as_ref() {
-        r.modes(|j| {
+        r.stepper.modes(|j| {
             wheel.set_dither(j, 0.0);
         });
         fixed_dither = wheel.dither_sensitivities();
-        r.current(|j, g| {
+        r.stepper.current(|j, g| {
             wheel.set_dither(j, g);
         });
         wheel.refresh_dither_sensitivities();
