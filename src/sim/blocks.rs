@@ -56,6 +56,16 @@ pub(super) struct FreeSums {
     pub lateral_displacement: f64,
 }
 
+/// What of a [`Body`] changes over a run: with the coefficients (fixed) it determines the
+/// body's future under given forces.
+#[derive(Debug, Clone, Default)]
+pub(super) struct BodyState {
+    displacement: Vec<f64>,
+    velocity: Vec<f64>,
+    dither: Vec<f64>,
+    dithered: bool,
+}
+
 /// The blocks of one body, their free states and their contact sensitivities.
 #[derive(Debug, Clone)]
 pub(super) struct Body {
@@ -174,17 +184,46 @@ impl Body {
         fixed: [f64; 3],
     ) -> [f64; 3] {
         let dither = &mut self.k.dither[..self.len];
-        let mut sums = fixed;
+        // Three scalars (kept in registers) rather than an array the compiler spills.
+        let [mut vel_lat, mut disp_vert, mut disp_lat] = fixed;
         let mut any = false;
         for ((&j, f), &g) in blocks.iter().zip(factors).zip(gains) {
             dither[j] = g;
             any |= g != 0.0;
-            sums[0] += f[0] * g;
-            sums[1] += f[1] * g;
-            sums[2] += f[2] * g;
+            vel_lat += f[0] * g;
+            disp_vert += f[1] * g;
+            disp_lat += f[2] * g;
         }
         self.dithered |= any;
-        sums
+        [vel_lat, disp_vert, disp_lat]
+    }
+
+    /// Sets block `blocks[i]`'s dither input to `gains[i]` (every index a block), without
+    /// the sensitivities: what [`Body::set_rotating_dither`] does to the blocks.
+    pub fn set_dither_inputs(&mut self, blocks: &[usize], gains: &[f64]) {
+        let dither = &mut self.k.dither[..self.len];
+        let mut any = false;
+        for (&j, &g) in blocks.iter().zip(gains) {
+            dither[j] = g;
+            any |= g != 0.0;
+        }
+        self.dithered |= any;
+    }
+
+    /// Copies the state that evolves over a run (free states, dither inputs) into `into`.
+    pub fn save_state(&self, into: &mut BodyState) {
+        into.displacement.clone_from(&self.displacement);
+        into.velocity.clone_from(&self.velocity);
+        into.dither.clone_from(&self.k.dither);
+        into.dithered = self.dithered;
+    }
+
+    /// Restores a state saved by [`Body::save_state`] of this body.
+    pub fn restore_state(&mut self, from: &BodyState) {
+        self.displacement.clone_from(&from.displacement);
+        self.velocity.clone_from(&from.velocity);
+        self.k.dither.clone_from(&from.dither);
+        self.dithered = from.dithered;
     }
 
     /// The three dither sensitivities (vel_lat, disp_vert, disp_lat) summed in block order

@@ -25,6 +25,7 @@ use super::blocks::{Body, Sensitivities};
 use super::contact_solve::{ContactEquations, ContactFailure, LawHistory, NormalLaw, StepLaw};
 use super::drive::DriveSamples;
 use super::outcome::{ContactSeries, RunState, SimOutput};
+use super::replay::{Rotating, WindowReplay};
 use super::settings::SimSettings;
 use super::system::CoupledSystem;
 use crate::actuator::{PatchRotation, RotationStepper};
@@ -80,11 +81,6 @@ fn rotate_patches(r: &mut RotatingInputs, wheel: &mut Body, s: &mut Sensitivitie
     s.vel_lat_dither = vel_lat;
     s.disp_vert_dither = disp_vert;
     s.disp_lat_dither = disp_lat;
-}
-
-thread_local! {
-    /// Each thread's modal-acceleration ring, kept between runs (see [`simulate`]).
-    static ACCEL_RING: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 /// Least radius of the predictor's correction, relative to the static normal force.
@@ -162,14 +158,6 @@ pub fn simulate_with<F: FrictionLaw>(
 
     let mut ring = ContactSeries::zeros(window_len);
     let n_modes = wheel.len();
-    let stride = wheel.padded_len();
-    // The ring of modal accelerations is the largest buffer of a run (tens of MB); reusing
-    // the thread's last one saves the page faults of a fresh allocation per evaluation.
-    let mut ring_accel = ACCEL_RING.with(|r| std::mem::take(&mut *r.borrow_mut()));
-    ring_accel.clear();
-    if settings.record_modal_accelerations {
-        ring_accel.resize(stride * window_len, 0.0);
-    }
     let mut history = ContactSeries::with_capacity(max_steps / decimation + 1);
     let mut envelope = Vec::with_capacity(max_steps / chunk_len + 1);
     let mut chunk_max: f64 = 0.0;
@@ -193,6 +181,16 @@ pub fn simulate_with<F: FrictionLaw>(
     let mut lateral_previous = static_lateral;
     let mut state = RunState::Completed;
     let mut steps = 0;
+    // The modal accelerations of the window are replayed at the end (`replay.rs`): the
+    // run keeps the wheel's forces (those of the step's end, which the next sweep takes).
+    let mut replay = settings.record_modal_accelerations.then(|| {
+        WindowReplay::new(
+            window_len,
+            &wheel,
+            [lateral_dyn + extra_lateral, -normal_dyn, drive],
+            rotation.as_ref().map(|r| &r.stepper),
+        )
+    });
 
     // Contact quantities at t = 0 from the initial velocities.
     let mut write_index = 0usize;
@@ -313,11 +311,13 @@ pub fn simulate_with<F: FrictionLaw>(
         for (column, value) in ring.columns_mut().into_iter().zip(values) {
             column[write_index] = value;
         }
-        if settings.record_modal_accelerations {
-            // Sample-major: one contiguous row per step (the cache-friendly order while
-            // integrating); transposed to mode-major once at the end.
-            let row = &mut ring_accel[write_index * stride..(write_index + 1) * stride];
-            wheel.accelerations(fl, -normal_dyn, drive, row);
+        if let Some(r) = replay.as_mut() {
+            r.push(
+                steps,
+                [fl, -normal_dyn, drive],
+                &wheel,
+                rotation.as_ref().map(|r| &r.stepper),
+            );
         }
         write_index += 1;
         if write_index == window_len {
@@ -357,30 +357,19 @@ pub fn simulate_with<F: FrictionLaw>(
     ring.truncate(filled);
     let start = if filled == window_len { write_index } else { 0 };
     let window = unroll(&ring, start);
-    let modal_accelerations = if settings.record_modal_accelerations && filled > 0 {
-        // Transposed in tiles of samples that stay in cache while every mode is read.
-        const TILE: usize = 64;
-        let mut out = vec![0.0; n_modes * filled];
-        let mut rows = [0usize; TILE];
-        for k0 in (0..filled).step_by(TILE) {
-            let k1 = (k0 + TILE).min(filled);
-            // Offsets of the tile's rows in the ring, in time order (one `%` per sample, not
-            // one per sample and mode).
-            for (row, k) in rows.iter_mut().zip(k0..k1) {
-                *row = ((start + k) % filled) * stride;
-            }
-            for m in 0..n_modes {
-                let samples = &mut out[m * filled + k0..m * filled + k1];
-                for (value, row) in samples.iter_mut().zip(&rows) {
-                    *value = ring_accel[row + m];
-                }
-            }
-        }
-        out
-    } else {
-        Vec::new()
+    let modal_accelerations = match replay {
+        Some(r) => r.accelerations(
+            &mut wheel,
+            rotation.as_ref().map(|r| Rotating {
+                entries: &r.entries,
+                blocks: &r.blocks,
+            }),
+            n_modes,
+            steps,
+            filled,
+        ),
+        None => Vec::new(),
     };
-    ACCEL_RING.with(|r| *r.borrow_mut() = ring_accel);
     SimOutput {
         state,
         end_time: steps as f64 * h,

@@ -13,6 +13,7 @@ mod drive;
 mod integrate;
 mod outcome;
 pub mod reference;
+mod replay;
 mod settings;
 pub mod stability;
 mod system;
