@@ -26,6 +26,7 @@ use super::contact_solve::{ContactEquations, ContactFailure, LawHistory, NormalL
 use super::drive::DriveSamples;
 use super::outcome::{ContactSeries, RunState, SimOutput};
 use super::replay::{Rotating, WindowReplay};
+use super::steady::{is_steady, CHUNK};
 use super::settings::SimSettings;
 use super::system::CoupledSystem;
 use crate::actuator::{PatchRotation, RotationStepper};
@@ -86,8 +87,6 @@ fn rotate_patches(r: &mut RotatingInputs, wheel: &mut Body, s: &mut Sensitivitie
 /// Least radius of the predictor's correction, relative to the static normal force.
 const FORCE_RESOLUTION: f64 = 1e-9;
 
-/// Envelope chunk length, s.
-const CHUNK: f64 = 1e-3;
 
 /// Runs the coupled system from the static state with the settings' disturbance.
 pub fn simulate<F: FrictionLaw>(
@@ -162,6 +161,8 @@ pub fn simulate_with<F: FrictionLaw>(
     let mut envelope = Vec::with_capacity(max_steps / chunk_len + 1);
     let mut chunk_max: f64 = 0.0;
     let mut zero_crossings = 0usize;
+    // Zero crossings up to the end of each chunk (the steady test's frequency).
+    let mut crossings = Vec::with_capacity(max_steps / chunk_len + 1);
     let mut last_velocity = 0.0f64;
     let mut max_iterations = 0;
     let mut law_history = LawHistory::default();
@@ -341,10 +342,11 @@ pub fn simulate_with<F: FrictionLaw>(
         if chunk_count == chunk_len {
             chunk_count = 0;
             envelope.push((t_end, chunk_max));
+            crossings.push(zero_crossings);
             chunk_max = 0.0;
             if settings.stop_when_steady
                 && t_end > settings.analysis_window + 0.05
-                && is_steady(&envelope, zero_crossings, t_end, settings)
+                && is_steady(&envelope, &crossings, settings)
             {
                 state = RunState::Steady { time: t_end };
                 break;
@@ -400,27 +402,6 @@ fn unroll(ring: &ContactSeries, start: usize) -> ContactSeries {
         rail_lateral_velocity: rot(&ring.rail_lateral_velocity),
         voltage: rot(&ring.voltage),
     }
-}
-
-/// Steady when the chunk envelope over the last `steady_cycles` periods of the dominant
-/// vibration (from the zero-crossing rate) spreads by less than the tolerance.
-fn is_steady(envelope: &[(f64, f64)], zero_crossings: usize, time: f64, s: &SimSettings) -> bool {
-    let frequency = zero_crossings as f64 / (2.0 * time);
-    if frequency <= 0.0 {
-        return false;
-    }
-    let span = s.steady_cycles as f64 / frequency;
-    let chunks = ((span / CHUNK).ceil() as usize).max(10);
-    if envelope.len() < chunks + 1 {
-        return false;
-    }
-    let tail = &envelope[envelope.len() - chunks..];
-    let (lo, hi) = tail
-        .iter()
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &(_, e)| {
-            (lo.min(e), hi.max(e))
-        });
-    hi > 0.0 && (hi - lo) / hi < s.steady_tolerance
 }
 
 /// A tiny dependency-free standard normal sampler (Box-Muller on the seeded stream).

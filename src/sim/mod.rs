@@ -15,6 +15,7 @@ mod outcome;
 pub mod reference;
 mod replay;
 mod settings;
+mod steady;
 pub mod stability;
 mod system;
 
