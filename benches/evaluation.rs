@@ -6,6 +6,9 @@
 //! wheel's far field, the rail, the ground and the background over the pass-by), and the
 //! line fit alone at 1 and 10 kHz.
 //!
+//! First a table of `Model::evaluate` for each design against the main revision's time and
+//! figures measured with this bench before the faster evaluation (`BEFORE`).
+//!
 //! `cargo bench --bench evaluation`. The model is built once, outside every timing. The
 //! profile times each stage by calling its public function on the previous stage's output,
 //! as on-core time of the thread (the machine is shared: wall time would count the time
@@ -81,6 +84,66 @@ fn steady_and_limits(model: &Model, design: &DesignPoint, out: &SimOutput) -> f6
             model.limit_report(a, design, out, &steady).reactive_power
         });
     steady.dither_velocity_amplitude + effort
+}
+
+/// The main revision's `Model::evaluate` before the early stop on period amplitudes, the
+/// window's replay and the one-pass patch rotation: on-core time per call (ms, this bench
+/// on the development machine, 2026-12-23 22:18 UTC, load 3.6-4.6 on 2 cores) and its
+/// figures (peak SPL, total SPL in `[radiation] weighting` at the fixed receiver, pass-by
+/// L_pAFmax, L_pAeq,Tp, dB), per design of [`designs`].
+const BEFORE: [(&str, f64, [f64; 4]); 3] = [
+    ("baseline", 509.6, [60.587, 58.889, 80.243, 79.389]),
+    (
+        "rail-stack 10 V 10 kHz",
+        714.7,
+        [71.236, 70.191, 80.518, 79.761],
+    ),
+    (
+        "wheel-patches 10 V 10 kHz",
+        1291.2,
+        [60.343, 59.243, 80.191, 79.347],
+    ),
+];
+
+/// `Model::evaluate` now against [`BEFORE`]: on-core time per call and the figures.
+fn before_after(model: &Model) {
+    println!(
+        "
+`Model::evaluate` before / after, on-core time per call, and the figures (dB):"
+    );
+    println!(
+        "| design | before, ms | after, ms | after / before | run | peak before / after | \
+         total before / after | L_pAFmax before / after | L_pAeq,Tp before / after |"
+    );
+    println!("|---|---:|---:|---:|---|---:|---:|---:|---:|");
+    let weighting = model.loaded.problem.radiation.weighting;
+    for (label, design) in designs(model) {
+        let (t, outcome) = best_of(REPS, || model.evaluate(&design));
+        let after = [
+            outcome.metrics.as_ref().map(|m| m.peak_spl_db),
+            outcome.metrics.as_ref().map(|m| m.total(weighting)),
+            outcome.listener.as_ref().map(|l| l.passby.l_pafmax_db),
+            outcome.listener.as_ref().map(|l| l.passby.l_paeq_tp_db),
+        ];
+        let Some((_, before_ms, before)) = BEFORE.iter().find(|b| b.0 == label) else {
+            continue;
+        };
+        let figures: Vec<String> = before
+            .iter()
+            .zip(after)
+            .map(|(b, a)| match a {
+                Some(a) => format!("{b:.3} / {a:.3}"),
+                None => format!("{b:.3} / -"),
+            })
+            .collect();
+        println!(
+            "| {label} | {before_ms:.1} | {:.1} | {:.2} | {} | {} |",
+            ms(t),
+            ms(t) / before_ms,
+            outcome.state.describe(),
+            figures.join(" | ")
+        );
+    }
 }
 
 /// Profile of one evaluation of `design`, printed as a table row set.
@@ -198,7 +261,7 @@ fn profile(model: &Model, label: &str, design: &DesignPoint) {
             t_contact,
         ),
         (
-            "  of which modal-acceleration recording",
+            "  of which the window's modal accelerations (replayed after the run)",
             t_sim.saturating_sub(t_sim_quiet),
         ),
         ("radiation (`Radiator::pressure`)", t_radiation),
@@ -398,10 +461,7 @@ fn recording_layout(modes: usize, window: usize, steps: usize) {
     println!("| layout | time (ms) | ns per mode per step |");
     println!("|---|---:|---:|");
     for (name, t) in [
-        (
-            "mode-major, fresh ring + unrolled copy per run (as `sim::simulate`)",
-            t_fresh,
-        ),
+        ("mode-major, fresh ring + unrolled copy per run", t_fresh),
         (
             "mode-major `[mode * window + sample]`, ring reused",
             t_mode_major,
@@ -490,6 +550,7 @@ fn main() {
              (at least {REPS} calls and {} ms each):",
             MIN_TIME.as_millis()
         );
+        before_after(&model);
         for (label, design) in designs(&model) {
             profile(&model, label, &design);
         }

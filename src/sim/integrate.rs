@@ -26,8 +26,8 @@ use super::contact_solve::{ContactEquations, ContactFailure, LawHistory, NormalL
 use super::drive::DriveSamples;
 use super::outcome::{ContactSeries, RunState, SimOutput};
 use super::replay::{Rotating, WindowReplay};
-use super::steady::{is_steady, CHUNK};
 use super::settings::SimSettings;
+use super::steady::{is_steady, CHUNK};
 use super::system::CoupledSystem;
 use crate::actuator::{PatchRotation, RotationStepper};
 use crate::contact::{FrictionLaw, FrictionMemory};
@@ -71,7 +71,12 @@ impl RotatingInputs {
 /// Moves the rotating patch inputs one step on: each listed wheel block's input per volt and
 /// the dither sensitivities (`fixed`: the sums over the blocks not listed).
 #[inline]
-fn rotate_patches(r: &mut RotatingInputs, wheel: &mut Body, s: &mut Sensitivities, fixed: [f64; 3]) {
+fn rotate_patches(
+    r: &mut RotatingInputs,
+    wheel: &mut Body,
+    s: &mut Sensitivities,
+    fixed: [f64; 3],
+) {
     r.stepper.step();
     let all = r.stepper.gains();
     for (g, &e) in r.gains.iter_mut().zip(&r.entries) {
@@ -86,7 +91,6 @@ fn rotate_patches(r: &mut RotatingInputs, wheel: &mut Body, s: &mut Sensitivitie
 
 /// Least radius of the predictor's correction, relative to the static normal force.
 const FORCE_RESOLUTION: f64 = 1e-9;
-
 
 /// Runs the coupled system from the static state with the settings' disturbance.
 pub fn simulate<F: FrictionLaw>(

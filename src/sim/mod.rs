@@ -15,8 +15,8 @@ mod outcome;
 pub mod reference;
 mod replay;
 mod settings;
-mod steady;
 pub mod stability;
+mod steady;
 mod system;
 
 pub use discretise::ExactBlock;

@@ -170,3 +170,68 @@ impl WindowReplay {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::sim::reference::sol_like_system;
+    use crate::sim::{simulate, SimSettings};
+
+    /// A small dithered system (8 wheel modes, 2 of them driven, 4 track terms) for 0.04 s
+    /// at 200 kHz, without the early stop.
+    fn run(analysis_window: f64) -> crate::sim::SimOutput {
+        let (mut system, friction) = sol_like_system(8, 4);
+        system.wheel[0].dither_input = 0.02;
+        system.wheel[3].dither_input = -0.01;
+        let settings = SimSettings {
+            duration: 0.04,
+            analysis_window,
+            stop_when_steady: false,
+            ..SimSettings::default()
+        };
+        simulate(&system, &friction, &settings)
+    }
+
+    /// The window replayed from a copy of the state inside the run (0.015 s: from step 4096
+    /// of 8000) is bit for bit the end of the window replayed from the start (0.04 s: the
+    /// whole run), and both are the run's own motion: sum_m lat_m q''_m is the time
+    /// derivative of the wheel's contact velocity that the run recorded. The acceleration is
+    /// dominated by the 10 kHz dither, whose central difference at 200 kHz falls short by
+    /// (omega h)^2 / 6 = 1.6 %: 2.5 % RMS allowed, where one step out of place would be
+    /// omega h = 31 %.
+    #[test]
+    fn replayed_window_is_the_runs_motion() {
+        let (long, short) = (run(0.04), run(0.015));
+        let (n_long, n_short) = (long.window.len(), short.window.len());
+        assert_eq!(
+            (n_long, n_short),
+            (8_000, 3_000),
+            "{} / {}",
+            long.state.describe(),
+            short.state.describe()
+        );
+        let modes = 8;
+        for m in 0..modes {
+            let a = &long.modal_accelerations[m * n_long + n_long - n_short..(m + 1) * n_long];
+            let b = &short.modal_accelerations[m * n_short..(m + 1) * n_short];
+            assert!(a == b, "mode {m}: replays differ");
+        }
+        let (system, _) = sol_like_system(8, 4);
+        let h = 1.0 / long.sample_rate;
+        let v = &long.window.wheel_lateral_velocity;
+        let (mut error, mut norm) = (0.0f64, 0.0f64);
+        for k in 1..n_long - 1 {
+            let replayed: f64 = (0..modes)
+                .map(|m| system.wheel[m].lateral * long.modal_accelerations[m * n_long + k])
+                .sum();
+            let derivative = (v[k + 1] - v[k - 1]) / (2.0 * h);
+            error += (replayed - derivative).powi(2);
+            norm += derivative.powi(2);
+        }
+        assert!(norm > 0.0);
+        assert!(
+            error < 2.5e-2f64.powi(2) * norm,
+            "RMS error {:e} of the RMS",
+            (error / norm).sqrt()
+        );
+    }
+}

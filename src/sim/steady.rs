@@ -3,9 +3,9 @@
 //! The run keeps the largest |v2| of the wheel's contact velocity over every [`CHUNK`] (the
 //! chunk envelope). A chunk shorter than a period of the vibration is no envelope: over
 //! 1 ms of a 350 Hz squeal (0.35 periods) the largest |v2| swings with the phase between
-//! 0.89 and 1 times the amplitude, so a limit cycle of constant amplitude would spread by
-//! 11 % and never count as steady, and every run that squeals below 1 kHz ran its whole
-//! duration. So the chunks are taken in blocks of at least one period of the dominant
+//! 0.89 and 1 times the amplitude (0.95 - 1 on the phases the 1 ms grid meets), so a limit
+//! cycle of constant amplitude spreads by several times the 1 % tolerance and never counts
+//! as steady: every run that squeals below 1 kHz would run its whole duration. So the chunks are taken in blocks of at least one period of the dominant
 //! vibration (from the zero-crossing rate over the last analysis window: over the whole run
 //! the start-up's ringing of higher modes would count too): the largest |v2| over a whole period is the
 //! amplitude of that period, and a periodic signal gives the same value in every block.
@@ -29,14 +29,18 @@ const MIN_BLOCKS: usize = 10;
 /// Whether the chunk envelope `envelope` (time, largest |v2| of each chunk) is that of a
 /// steady limit cycle (see the module doc); `crossings[i]` is the number of zero crossings of
 /// v2 up to the end of chunk i.
-pub(super) fn is_steady(envelope: &[(f64, f64)], crossings: &[usize], s: &super::SimSettings) -> bool {
+pub(super) fn is_steady(
+    envelope: &[(f64, f64)],
+    crossings: &[usize],
+    s: &super::SimSettings,
+) -> bool {
     let recent = ((s.analysis_window / CHUNK).round() as usize).max(1);
     let n = crossings.len();
     if n <= recent {
         return false;
     }
-    let frequency = (crossings[n - 1] - crossings[n - 1 - recent]) as f64
-        / (2.0 * recent as f64 * CHUNK);
+    let frequency =
+        (crossings[n - 1] - crossings[n - 1 - recent]) as f64 / (2.0 * recent as f64 * CHUNK);
     if !(frequency > 0.0) {
         return false;
     }
@@ -52,7 +56,9 @@ pub(super) fn is_steady(envelope: &[(f64, f64)], crossings: &[usize], s: &super:
     let (lo, hi) = tail
         .chunks_exact(per_block)
         .map(|block| block.iter().fold(0.0f64, |m, &(_, e)| m.max(e)))
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), e| (lo.min(e), hi.max(e)));
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), e| {
+            (lo.min(e), hi.max(e))
+        });
     hi > 0.0 && (hi - lo) / hi < s.steady_tolerance
 }
 
@@ -93,15 +99,15 @@ mod tests {
     }
 
     /// A limit cycle of constant amplitude at 350 Hz (the case study's squeal) is steady,
-    /// although its 1 ms chunk maxima spread by about 11 % (checked here, the case the
-    /// chunk envelope alone missed).
+    /// although its 1 ms chunk maxima spread by 5 %, five times the tolerance (checked here:
+    /// the case the chunk envelope alone missed).
     #[test]
     fn constant_low_frequency_cycle_is_steady() {
         let v = |t: f64| 0.1 * (std::f64::consts::TAU * 350.0 * t).sin();
         let (envelope, _) = envelope_of(v, 0.6);
         let tail = &envelope[envelope.len() - 300..];
         let lo = tail.iter().map(|e| e.1).fold(f64::INFINITY, f64::min);
-        assert!(lo < 0.92 * 0.1, "chunk maxima down to {lo}");
+        assert!(lo < 0.96 * 0.1, "chunk maxima down to {lo}");
         assert!(steady(v, 0.6));
     }
 
