@@ -536,9 +536,12 @@ impl Model {
         )
     }
 
-    /// Evaluates a design (the run's records are dropped).
+    /// Evaluates a design (the run's records are dropped, their largest buffer kept for
+    /// the thread's next run).
     pub fn evaluate(&self, design: &DesignPoint) -> DesignOutcome {
-        self.run(design).2
+        let (out, _, outcome) = self.run(design);
+        crate::sim::recycle(out);
+        outcome
     }
 }
 

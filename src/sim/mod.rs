@@ -22,5 +22,6 @@ mod system;
 pub use discretise::ExactBlock;
 pub use integrate::{simulate, simulate_with};
 pub use outcome::{ContactSeries, RunState, SimOutput};
+pub use replay::recycle;
 pub use settings::SimSettings;
 pub use system::{ContactState, CoupledSystem, DitherDrive, DriveTone, NormalContact, Oscillator};

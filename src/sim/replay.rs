@@ -16,11 +16,31 @@
 //! formula), so the accelerations are bit for bit the recorded ones.
 
 use super::blocks::{Body, BodyState};
+use super::SimOutput;
 use crate::actuator::RotationStepper;
 
 /// Steps between copies of the wheel's state: the replay runs at most this many steps
 /// before the window (0.5 % of a 0.2 s window at 200 kHz), a copy costs about one sweep.
 pub(super) const SNAPSHOT_STEPS: usize = 1024;
+
+thread_local! {
+    /// A buffer of a finished run's modal accelerations, given back by [`recycle`].
+    static SPARE: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Gives the modal-acceleration buffer of a run whose records are no longer needed back to
+/// this thread, for its next run to write into. The buffer (tens of MB) is otherwise
+/// allocated fresh per run, and the first touch of each of its pages costs more than
+/// writing it.
+pub fn recycle(output: SimOutput) {
+    let buffer = output.modal_accelerations;
+    SPARE.with(|s| {
+        let mut s = s.borrow_mut();
+        if buffer.capacity() > s.capacity() {
+            *s = buffer;
+        }
+    });
+}
 
 /// Samples transposed to mode-major at once: a tile of rows that stays in cache while every
 /// mode is read out of it.
@@ -115,7 +135,9 @@ impl WindowReplay {
         steps: usize,
         filled: usize,
     ) -> Vec<f64> {
-        let mut out = vec![0.0; n_modes * filled];
+        let mut out = SPARE.with(|s| std::mem::take(&mut *s.borrow_mut()));
+        out.clear();
+        out.resize(n_modes * filled, 0.0);
         let filled = filled.min(steps);
         if filled == 0 {
             return out;
