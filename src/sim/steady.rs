@@ -41,7 +41,7 @@ pub(super) fn is_steady(
     }
     let frequency =
         (crossings[n - 1] - crossings[n - 1 - recent]) as f64 / (2.0 * recent as f64 * CHUNK);
-    if !(frequency > 0.0) {
+    if frequency <= 0.0 {
         return false;
     }
     // Chunks per block: a whole period at least.
