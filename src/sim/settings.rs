@@ -16,8 +16,9 @@ pub struct SimSettings {
     pub random_force: Option<(f64, f64)>,
     /// Seed of the random force.
     pub seed: u64,
-    /// Periods of the dominant vibration over which the envelope must stay within
-    /// `steady_tolerance` for an early stop. Default 100.
+    /// Periods of the dominant vibration over which the envelope (the amplitude of each
+    /// period) must stay within `steady_tolerance` for an early stop; the span is at least
+    /// the analysis window (`steady.rs`). Default 100.
     pub steady_cycles: usize,
     /// Relative spread of the envelope that counts as steady. Default 0.01.
     pub steady_tolerance: f64,
