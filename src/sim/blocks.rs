@@ -56,6 +56,16 @@ pub(super) struct FreeSums {
     pub lateral_displacement: f64,
 }
 
+/// What of a [`Body`] changes over a run: with the coefficients (fixed) it determines the
+/// body's future under given forces.
+#[derive(Debug, Clone, Default)]
+pub(super) struct BodyState {
+    displacement: Vec<f64>,
+    velocity: Vec<f64>,
+    dither: Vec<f64>,
+    dithered: bool,
+}
+
 /// The blocks of one body, their free states and their contact sensitivities.
 #[derive(Debug, Clone)]
 pub(super) struct Body {
@@ -146,6 +156,74 @@ impl Body {
             k.vertical[j] * k.gamma_end[0][j],
             k.lateral[j] * k.gamma_end[0][j],
         ])
+    }
+
+    /// The dither sensitivity factors of block `j` (those [`Body::set_dither`] returns),
+    /// `None` if `j` is not a block.
+    pub fn dither_factors(&self, j: usize) -> Option<[f64; 3]> {
+        if j >= self.len {
+            return None;
+        }
+        let k = &self.k;
+        Some([
+            k.lateral[j] * k.gamma_end[1][j],
+            k.vertical[j] * k.gamma_end[0][j],
+            k.lateral[j] * k.gamma_end[0][j],
+        ])
+    }
+
+    /// Sets the dither inputs of rotating patches: block `blocks[i]` takes `gains[i]`
+    /// (every index a block, as [`Body::dither_factors`] checked), and returns the three
+    /// dither sensitivities, `fixed` plus `factors[i] * gains[i]` added in list order (what
+    /// [`Body::set_dither`] per block and the caller's sums give, in one pass).
+    pub fn set_rotating_dither(
+        &mut self,
+        blocks: &[usize],
+        factors: &[[f64; 3]],
+        gains: &[f64],
+        fixed: [f64; 3],
+    ) -> [f64; 3] {
+        let dither = &mut self.k.dither[..self.len];
+        // Three scalars (kept in registers) rather than an array the compiler spills.
+        let [mut vel_lat, mut disp_vert, mut disp_lat] = fixed;
+        let mut any = false;
+        for ((&j, f), &g) in blocks.iter().zip(factors).zip(gains) {
+            dither[j] = g;
+            any |= g != 0.0;
+            vel_lat += f[0] * g;
+            disp_vert += f[1] * g;
+            disp_lat += f[2] * g;
+        }
+        self.dithered |= any;
+        [vel_lat, disp_vert, disp_lat]
+    }
+
+    /// Sets block `blocks[i]`'s dither input to `gains[i]` (every index a block), without
+    /// the sensitivities: what [`Body::set_rotating_dither`] does to the blocks.
+    pub fn set_dither_inputs(&mut self, blocks: &[usize], gains: &[f64]) {
+        let dither = &mut self.k.dither[..self.len];
+        let mut any = false;
+        for (&j, &g) in blocks.iter().zip(gains) {
+            dither[j] = g;
+            any |= g != 0.0;
+        }
+        self.dithered |= any;
+    }
+
+    /// Copies the state that evolves over a run (free states, dither inputs) into `into`.
+    pub fn save_state(&self, into: &mut BodyState) {
+        into.displacement.clone_from(&self.displacement);
+        into.velocity.clone_from(&self.velocity);
+        into.dither.clone_from(&self.k.dither);
+        into.dithered = self.dithered;
+    }
+
+    /// Restores a state saved by [`Body::save_state`] of this body.
+    pub fn restore_state(&mut self, from: &BodyState) {
+        self.displacement.clone_from(&from.displacement);
+        self.velocity.clone_from(&from.velocity);
+        self.k.dither.clone_from(&from.dither);
+        self.dithered = from.dithered;
     }
 
     /// The three dither sensitivities (vel_lat, disp_vert, disp_lat) summed in block order

@@ -25,43 +25,72 @@ use super::blocks::{Body, Sensitivities};
 use super::contact_solve::{ContactEquations, ContactFailure, LawHistory, NormalLaw, StepLaw};
 use super::drive::DriveSamples;
 use super::outcome::{ContactSeries, RunState, SimOutput};
+use super::replay::{Rotating, WindowReplay};
 use super::settings::SimSettings;
+use super::steady::{is_steady, CHUNK};
 use super::system::CoupledSystem;
 use crate::actuator::{PatchRotation, RotationStepper};
 use crate::contact::{FrictionLaw, FrictionMemory};
+
+/// The rotating patch inputs as the wheel's blocks take them: the stepper's entries that
+/// are blocks of the wheel, each with its block and dither sensitivity factors (constant
+/// over the run, so computed once).
+struct RotatingInputs {
+    stepper: RotationStepper,
+    /// Entry indices into the stepper's gains, their blocks and factors.
+    entries: Vec<usize>,
+    blocks: Vec<usize>,
+    factors: Vec<[f64; 3]>,
+    /// Gains of the listed entries (contiguous, in list order).
+    gains: Vec<f64>,
+}
+
+impl RotatingInputs {
+    fn new(stepper: RotationStepper, wheel: &Body) -> Self {
+        let mut entries = Vec::new();
+        let mut blocks = Vec::new();
+        let mut factors = Vec::new();
+        for (e, &j) in stepper.entry_modes().iter().enumerate() {
+            if let Some(f) = wheel.dither_factors(j) {
+                entries.push(e);
+                blocks.push(j);
+                factors.push(f);
+            }
+        }
+        let gains = vec![0.0; entries.len()];
+        Self {
+            stepper,
+            entries,
+            blocks,
+            factors,
+            gains,
+        }
+    }
+}
 
 /// Moves the rotating patch inputs one step on: each listed wheel block's input per volt and
 /// the dither sensitivities (`fixed`: the sums over the blocks not listed).
 #[inline]
 fn rotate_patches(
-    r: &mut RotationStepper,
+    r: &mut RotatingInputs,
     wheel: &mut Body,
     s: &mut Sensitivities,
     fixed: [f64; 3],
 ) {
-    let [mut vel_lat, mut disp_vert, mut disp_lat] = fixed;
-    r.advance(|j, g| {
-        if let Some([lat_gv, vert_gq, lat_gq]) = wheel.set_dither(j, g) {
-            vel_lat += lat_gv * g;
-            disp_vert += vert_gq * g;
-            disp_lat += lat_gq * g;
-        }
-    });
+    r.stepper.step();
+    let all = r.stepper.gains();
+    for (g, &e) in r.gains.iter_mut().zip(&r.entries) {
+        *g = all[e];
+    }
+    let [vel_lat, disp_vert, disp_lat] =
+        wheel.set_rotating_dither(&r.blocks, &r.factors, &r.gains, fixed);
     s.vel_lat_dither = vel_lat;
     s.disp_vert_dither = disp_vert;
     s.disp_lat_dither = disp_lat;
 }
 
-thread_local! {
-    /// Each thread's modal-acceleration ring, kept between runs (see [`simulate`]).
-    static ACCEL_RING: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
-}
-
 /// Least radius of the predictor's correction, relative to the static normal force.
 const FORCE_RESOLUTION: f64 = 1e-9;
-
-/// Envelope chunk length, s.
-const CHUNK: f64 = 1e-3;
 
 /// Runs the coupled system from the static state with the settings' disturbance.
 pub fn simulate<F: FrictionLaw>(
@@ -85,14 +114,14 @@ pub fn simulate_with<F: FrictionLaw>(
     let h = settings.time_step();
     let mut wheel = Body::new(&system.wheel, h);
     let mut track = Body::new(&system.track, h);
-    let mut rotation = rotation.map(|r| r.stepper(h));
+    let mut rotation = rotation.map(|r| RotatingInputs::new(r.stepper(h), &wheel));
     let mut fixed_dither = [0.0; 3];
     if let Some(r) = rotation.as_ref() {
-        r.modes(|j| {
+        r.stepper.modes(|j| {
             wheel.set_dither(j, 0.0);
         });
         fixed_dither = wheel.dither_sensitivities();
-        r.current(|j, g| {
+        r.stepper.current(|j, g| {
             wheel.set_dither(j, g);
         });
         wheel.refresh_dither_sensitivities();
@@ -132,18 +161,12 @@ pub fn simulate_with<F: FrictionLaw>(
 
     let mut ring = ContactSeries::zeros(window_len);
     let n_modes = wheel.len();
-    let stride = wheel.padded_len();
-    // The ring of modal accelerations is the largest buffer of a run (tens of MB); reusing
-    // the thread's last one saves the page faults of a fresh allocation per evaluation.
-    let mut ring_accel = ACCEL_RING.with(|r| std::mem::take(&mut *r.borrow_mut()));
-    ring_accel.clear();
-    if settings.record_modal_accelerations {
-        ring_accel.resize(stride * window_len, 0.0);
-    }
     let mut history = ContactSeries::with_capacity(max_steps / decimation + 1);
     let mut envelope = Vec::with_capacity(max_steps / chunk_len + 1);
     let mut chunk_max: f64 = 0.0;
     let mut zero_crossings = 0usize;
+    // Zero crossings up to the end of each chunk (the steady test's frequency).
+    let mut crossings = Vec::with_capacity(max_steps / chunk_len + 1);
     let mut last_velocity = 0.0f64;
     let mut max_iterations = 0;
     let mut law_history = LawHistory::default();
@@ -163,6 +186,16 @@ pub fn simulate_with<F: FrictionLaw>(
     let mut lateral_previous = static_lateral;
     let mut state = RunState::Completed;
     let mut steps = 0;
+    // The modal accelerations of the window are replayed at the end (`replay.rs`): the
+    // run keeps the wheel's forces (those of the step's end, which the next sweep takes).
+    let mut replay = settings.record_modal_accelerations.then(|| {
+        WindowReplay::new(
+            window_len,
+            &wheel,
+            [lateral_dyn + extra_lateral, -normal_dyn, drive],
+            rotation.as_ref().map(|r| &r.stepper),
+        )
+    });
 
     // Contact quantities at t = 0 from the initial velocities.
     let mut write_index = 0usize;
@@ -283,11 +316,13 @@ pub fn simulate_with<F: FrictionLaw>(
         for (column, value) in ring.columns_mut().into_iter().zip(values) {
             column[write_index] = value;
         }
-        if settings.record_modal_accelerations {
-            // Sample-major: one contiguous row per step (the cache-friendly order while
-            // integrating); transposed to mode-major once at the end.
-            let row = &mut ring_accel[write_index * stride..(write_index + 1) * stride];
-            wheel.accelerations(fl, -normal_dyn, drive, row);
+        if let Some(r) = replay.as_mut() {
+            r.push(
+                steps,
+                [fl, -normal_dyn, drive],
+                &wheel,
+                rotation.as_ref().map(|r| &r.stepper),
+            );
         }
         write_index += 1;
         if write_index == window_len {
@@ -311,10 +346,11 @@ pub fn simulate_with<F: FrictionLaw>(
         if chunk_count == chunk_len {
             chunk_count = 0;
             envelope.push((t_end, chunk_max));
+            crossings.push(zero_crossings);
             chunk_max = 0.0;
             if settings.stop_when_steady
                 && t_end > settings.analysis_window + 0.05
-                && is_steady(&envelope, zero_crossings, t_end, settings)
+                && is_steady(&envelope, &crossings, settings)
             {
                 state = RunState::Steady { time: t_end };
                 break;
@@ -327,30 +363,19 @@ pub fn simulate_with<F: FrictionLaw>(
     ring.truncate(filled);
     let start = if filled == window_len { write_index } else { 0 };
     let window = unroll(&ring, start);
-    let modal_accelerations = if settings.record_modal_accelerations && filled > 0 {
-        // Transposed in tiles of samples that stay in cache while every mode is read.
-        const TILE: usize = 64;
-        let mut out = vec![0.0; n_modes * filled];
-        let mut rows = [0usize; TILE];
-        for k0 in (0..filled).step_by(TILE) {
-            let k1 = (k0 + TILE).min(filled);
-            // Offsets of the tile's rows in the ring, in time order (one `%` per sample, not
-            // one per sample and mode).
-            for (row, k) in rows.iter_mut().zip(k0..k1) {
-                *row = ((start + k) % filled) * stride;
-            }
-            for m in 0..n_modes {
-                let samples = &mut out[m * filled + k0..m * filled + k1];
-                for (value, row) in samples.iter_mut().zip(&rows) {
-                    *value = ring_accel[row + m];
-                }
-            }
-        }
-        out
-    } else {
-        Vec::new()
+    let modal_accelerations = match replay {
+        Some(r) => r.accelerations(
+            &mut wheel,
+            rotation.as_ref().map(|r| Rotating {
+                entries: &r.entries,
+                blocks: &r.blocks,
+            }),
+            n_modes,
+            steps,
+            filled,
+        ),
+        None => Vec::new(),
     };
-    ACCEL_RING.with(|r| *r.borrow_mut() = ring_accel);
     SimOutput {
         state,
         end_time: steps as f64 * h,
@@ -381,27 +406,6 @@ fn unroll(ring: &ContactSeries, start: usize) -> ContactSeries {
         rail_lateral_velocity: rot(&ring.rail_lateral_velocity),
         voltage: rot(&ring.voltage),
     }
-}
-
-/// Steady when the chunk envelope over the last `steady_cycles` periods of the dominant
-/// vibration (from the zero-crossing rate) spreads by less than the tolerance.
-fn is_steady(envelope: &[(f64, f64)], zero_crossings: usize, time: f64, s: &SimSettings) -> bool {
-    let frequency = zero_crossings as f64 / (2.0 * time);
-    if frequency <= 0.0 {
-        return false;
-    }
-    let span = s.steady_cycles as f64 / frequency;
-    let chunks = ((span / CHUNK).ceil() as usize).max(10);
-    if envelope.len() < chunks + 1 {
-        return false;
-    }
-    let tail = &envelope[envelope.len() - chunks..];
-    let (lo, hi) = tail
-        .iter()
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &(_, e)| {
-            (lo.min(e), hi.max(e))
-        });
-    hi > 0.0 && (hi - lo) / hi < s.steady_tolerance
 }
 
 /// A tiny dependency-free standard normal sampler (Box-Muller on the seeded stream).

@@ -13,12 +13,15 @@ mod drive;
 mod integrate;
 mod outcome;
 pub mod reference;
+mod replay;
 mod settings;
 pub mod stability;
+mod steady;
 mod system;
 
 pub use discretise::ExactBlock;
 pub use integrate::{simulate, simulate_with};
 pub use outcome::{ContactSeries, RunState, SimOutput};
+pub use replay::recycle;
 pub use settings::SimSettings;
 pub use system::{ContactState, CoupledSystem, DitherDrive, DriveTone, NormalContact, Oscillator};
