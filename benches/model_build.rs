@@ -50,7 +50,11 @@ fn simulate(binary: &Path, cache: Option<&Path>, out: &Path) -> Option<(f64, f64
         );
         return None;
     }
-    Some((wall, cpu, String::from_utf8_lossy(&output.stdout).into_owned()))
+    Some((
+        wall,
+        cpu,
+        String::from_utf8_lossy(&output.stdout).into_owned(),
+    ))
 }
 
 #[derive(Default)]

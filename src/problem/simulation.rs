@@ -32,7 +32,8 @@ pub struct SimulationInput {
     #[serde(default)]
     pub window: SpectralWindow,
     /// Number of squeal periods over which the envelope must stay within
-    /// `steady_tolerance` for the run to stop early. Default 100.
+    /// `steady_tolerance` for the run to stop early (the span compared is at least the
+    /// analysis window as well). Default 100.
     #[serde(default = "default_steady_cycles")]
     pub steady_cycles: usize,
     /// Relative change of the envelope over `steady_cycles` below which it counts as
