@@ -19,8 +19,8 @@ use std::hint::black_box;
 
 use criterion::Criterion;
 use dither_opt::optimise::qp::QuadraticProgram;
-use dither_opt::optimise::test_problems::{AnalyticProblem, StopAtFraction};
-use dither_opt::optimise::{optimise, test_problems, RunOptions, Settings, StopLimits};
+use dither_opt::optimise::test_problems::AnalyticProblem;
+use dither_opt::optimise::{optimise, test_problems, RunOptions, Settings};
 use dither_opt::pareto::hypervolume;
 
 /// Fraction of the analytic hypervolume to reach.
@@ -80,26 +80,12 @@ const COMPARED: [Compared; 5] = [
 
 /// Evaluations to the fraction of each seed's run (`None`: not within the budget).
 fn reach(problem: &AnalyticProblem) -> Vec<Option<usize>> {
-    let exact = problem.analytic_hypervolume();
     SEEDS
         .map(|seed| {
-            let evaluator = StopAtFraction::new(problem.clone(), FRACTION * exact);
-            let mut settings = Settings {
-                limits: StopLimits {
-                    max_evaluations: BUDGET,
-                    convergence_window: 0,
-                    ..StopLimits::default()
-                },
-                ..Settings::default()
-            };
-            settings.search.seed = seed;
-            let options = RunOptions {
-                settings,
-                stop: Some(evaluator.stop()),
-                ..RunOptions::default()
-            };
-            let result = optimise(&evaluator, options).ok()?;
-            problem.evaluations_to_fraction(&result.evaluations, exact, FRACTION)
+            problem
+                .evaluations_to_reach(seed, BUDGET, FRACTION)
+                .ok()
+                .flatten()
         })
         .collect()
 }

@@ -14,8 +14,8 @@
 //! NSGA-II (population 50, 500 evaluations, median of seeds 1-10, same reference points)
 //! reaches BNH 98.8, SRN 97.3, TNK 85.1, OSY 35.3, CONSTR 96.1 %.
 
-use dither_opt::optimise::test_problems::{self, AnalyticProblem, StopAtFraction};
-use dither_opt::optimise::{optimise, RunOptions, Settings, StopLimits};
+use dither_opt::optimise::test_problems::{self, AnalyticProblem};
+use dither_opt::optimise::{optimise, RunOptions};
 use dither_opt::pareto::hypervolume;
 
 fn check(problem: AnalyticProblem, floor: f64) {
@@ -105,27 +105,13 @@ fn evaluations_to_floor(
     budget: usize,
     floor: f64,
 ) -> Vec<usize> {
-    let exact = problem.analytic_hypervolume();
-    let mut reached = Vec::new();
-    for seed in seeds {
-        let mut settings = Settings {
-            limits: StopLimits {
-                max_evaluations: budget,
-                convergence_window: 0,
-                ..StopLimits::default()
-            },
-            ..Settings::default()
-        };
-        settings.search.seed = seed;
-        let evaluator = StopAtFraction::new(problem.clone(), floor * exact);
-        let options = RunOptions {
-            settings,
-            stop: Some(evaluator.stop()),
-            ..RunOptions::default()
-        };
-        let result = optimise(&evaluator, options).unwrap_or_else(|e| panic!("{e}"));
-        reached.push(problem.evaluations_to_fraction(&result.evaluations, exact, floor));
-    }
+    let reached: Vec<Option<usize>> = seeds
+        .map(|seed| {
+            problem
+                .evaluations_to_reach(seed, budget, floor)
+                .unwrap_or_else(|e| panic!("{e}"))
+        })
+        .collect();
     eprintln!(
         "{}: evaluations to {floor} of the analytic HV per seed: {reached:?}",
         problem.name

@@ -175,17 +175,21 @@ pub fn load(path: Option<&PathBuf>) -> Result<LoadedProblem, CliError> {
 /// The model cache of this command and whether to say what it did (set once by [`main`]).
 static MODEL_CACHE: std::sync::OnceLock<(BuildCache, bool)> = std::sync::OnceLock::new();
 
+/// The model cache and the quiet flag; the environment's cache where [`main`] did not set it.
+fn model_cache() -> &'static (BuildCache, bool) {
+    MODEL_CACHE.get_or_init(|| (BuildCache::from_environment(), false))
+}
+
 /// The model of a problem if the model cache holds it (see [`build_model`]); never builds.
 pub fn cached_model(loaded: &LoadedProblem) -> Option<dither_opt::model::Model> {
-    let (cache, _) = MODEL_CACHE.get_or_init(|| (BuildCache::from_environment(), false));
-    dither_opt::model::Model::cached(loaded, cache)
+    dither_opt::model::Model::cached(loaded, &model_cache().0)
 }
 
 /// Builds the model of a problem through the model cache: a malformed data file is bad input
 /// (exit 2), any other failure to build a component is a failure (exit 1). A cache read, or
 /// an entry found unusable and rebuilt, is said on standard error (not with `--quiet`).
 pub fn build_model(loaded: &LoadedProblem) -> Result<dither_opt::model::Model, CliError> {
-    let (cache, quiet) = MODEL_CACHE.get_or_init(|| (BuildCache::from_environment(), false));
+    let (cache, quiet) = model_cache();
     let (model, outcome) =
         dither_opt::model::Model::build_cached(loaded, cache).map_err(|e| match e {
             dither_opt::model::ModelError::Problem(p) => CliError::Input(p),

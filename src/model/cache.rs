@@ -157,22 +157,18 @@ impl Model {
         let key = cache_key(loaded)?;
         let file = entry_file(dir, &key);
         let path = file.path().to_path_buf();
-        let problem = match file.read() {
-            Ok(Some(payload)) => match decode(&payload, &key) {
-                Ok(components) => {
-                    return Ok((assemble(loaded, components), CacheOutcome::Hit(path)));
-                }
-                Err(reason) => Some(reason),
-            },
+        let unusable = match read_entry(&file, &key) {
+            Ok(Some(components)) => {
+                return Ok((assemble(loaded, components), CacheOutcome::Hit(path)));
+            }
             Ok(None) => None,
-            Err(SealedError::Corrupt { reason, .. }) => Some(reason),
-            Err(SealedError::Io { source, .. }) => Some(source.to_string()),
+            Err(reason) => Some(reason),
         };
         let model = Model::build(loaded)?;
         let stored = encode(&model, &key)
             .map_err(|e| e.to_string())
             .and_then(|payload| file.write(&payload).map_err(|e| e.to_string()));
-        let outcome = match (stored, problem) {
+        let outcome = match (stored, unusable) {
             (Err(reason), _) => CacheOutcome::NotStored { path, reason },
             (Ok(()), Some(reason)) => CacheOutcome::Rebuilt { path, reason },
             (Ok(()), None) => {
@@ -182,19 +178,28 @@ impl Model {
         };
         Ok((model, outcome))
     }
-}
 
-impl Model {
     /// The model of `loaded` if `cache` holds a whole entry for it; never builds. For the
     /// commands that need one component only (`modes`, `track`): they take it from an
     /// entry where there is one, and build just that component otherwise.
     pub fn cached(loaded: &LoadedProblem, cache: &BuildCache) -> Option<Model> {
         let dir = cache.dir()?;
         let key = cache_key(loaded).ok()?;
-        let payload = entry_file(dir, &key).read().ok()??;
-        decode(&payload, &key)
+        read_entry(&entry_file(dir, &key), &key)
             .ok()
+            .flatten()
             .map(|components| assemble(loaded, components))
+    }
+}
+
+/// The components of a whole entry holding `key`; `None` when there is no entry; why it
+/// cannot be used otherwise.
+fn read_entry(file: &SealedFile, key: &str) -> Result<Option<Components>, String> {
+    match file.read() {
+        Ok(Some(payload)) => decode(&payload, key).map(Some),
+        Ok(None) => Ok(None),
+        Err(SealedError::Corrupt { reason, .. }) => Err(reason),
+        Err(SealedError::Io { source, .. }) => Err(source.to_string()),
     }
 }
 

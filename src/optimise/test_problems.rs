@@ -93,6 +93,36 @@ impl AnalyticProblem {
         }
         None
     }
+
+    /// The number of evaluations after which a search of seed `seed` (default settings, a
+    /// budget of `budget` evaluations, no convergence stop) first reaches `fraction` of the
+    /// analytic hypervolume; `None` if it does not within the budget. The search stops once
+    /// it has reached it ([`StopAtFraction`]), which changes no count.
+    pub fn evaluations_to_reach(
+        &self,
+        seed: u64,
+        budget: usize,
+        fraction: f64,
+    ) -> Result<Option<usize>, super::OptimiseError> {
+        let exact = self.analytic_hypervolume();
+        let mut settings = super::Settings {
+            limits: super::StopLimits {
+                max_evaluations: budget,
+                convergence_window: 0,
+                ..super::StopLimits::default()
+            },
+            ..super::Settings::default()
+        };
+        settings.search.seed = seed;
+        let evaluator = StopAtFraction::new(self.clone(), fraction * exact);
+        let options = super::RunOptions {
+            settings,
+            stop: Some(evaluator.stop()),
+            ..super::RunOptions::default()
+        };
+        let result = super::optimise(&evaluator, options)?;
+        Ok(self.evaluations_to_fraction(&result.evaluations, exact, fraction))
+    }
 }
 
 impl Evaluator for AnalyticProblem {
