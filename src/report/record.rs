@@ -34,12 +34,16 @@ pub struct RunRecord {
 }
 
 /// One phase of a run and how it ended.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PhaseRecord {
     /// The phase's name (`search`, `sweeps`, ...).
     pub phase: String,
     /// How it ended.
     pub state: PhaseState,
+    /// Wall-clock time from the phase's start to its end, s; absent for a phase that did not
+    /// run and for the report, which writes this record while it runs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_time_s: Option<f64>,
 }
 
 /// How a phase of a run ended.
@@ -98,7 +102,10 @@ impl RunRecord {
         }
         self.phases
             .iter()
-            .map(|p| format!("{}: {}", p.phase, p.state.describe()))
+            .map(|p| match p.wall_time_s {
+                Some(t) => format!("{}: {} ({t:.1} s)", p.phase, p.state.describe()),
+                None => format!("{}: {}", p.phase, p.state.describe()),
+            })
             .collect::<Vec<_>>()
             .join("; ")
     }

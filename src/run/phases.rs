@@ -4,6 +4,8 @@
 //! is requested, the phase under way stops at its next safe point, the phases after it are
 //! skipped, and the run returns what is complete.
 
+use std::time::Instant;
+
 use crate::interrupt::Interrupt;
 use crate::report::output::{PhaseRecord, PhaseState};
 
@@ -63,10 +65,13 @@ impl Phase {
     }
 }
 
-/// The run's phases as they go: how each ended.
+/// The run's phases as they go: how each ended and how long it took.
 pub struct Phases {
     interrupt: Interrupt,
-    states: Vec<(Phase, PhaseState)>,
+    /// How each phase ended and its wall time, s (none for a phase that did not run).
+    states: Vec<(Phase, PhaseState, Option<f64>)>,
+    /// The phase under way and when it began.
+    running: Option<(Phase, Instant)>,
 }
 
 impl Phases {
@@ -75,6 +80,7 @@ impl Phases {
         Self {
             interrupt,
             states: Vec::new(),
+            running: None,
         }
     }
 
@@ -89,9 +95,10 @@ impl Phases {
     pub fn begin(&mut self, observer: &dyn RunObserver, phase: Phase, message: &str) -> bool {
         observer.phase_begins(phase);
         if phase != Phase::Report && self.interrupt.is_requested() {
-            self.states.push((phase, PhaseState::Skipped));
+            self.states.push((phase, PhaseState::Skipped, None));
             return false;
         }
+        self.running = Some((phase, Instant::now()));
         if !message.is_empty() {
             observer.message(message);
         }
@@ -100,28 +107,36 @@ impl Phases {
 
     /// Records how a phase that began ended.
     pub fn end(&mut self, phase: Phase, state: PhaseState) {
-        self.states.push((phase, state));
+        // The report writes the record while it runs: its time is not known yet.
+        let wall_time_s = match self.running.take() {
+            Some((running, since)) if running == phase && phase != Phase::Report => {
+                Some(since.elapsed().as_secs_f64())
+            }
+            _ => None,
+        };
+        self.states.push((phase, state, wall_time_s));
     }
 
     /// Records a phase the caller did not ask for.
     pub fn not_requested(&mut self, phase: Phase) {
-        self.states.push((phase, PhaseState::NotRequested));
+        self.states.push((phase, PhaseState::NotRequested, None));
     }
 
     /// Whether the interrupt cut the run short (a phase partial or skipped).
     pub fn cut_short(&self) -> bool {
         self.states
             .iter()
-            .any(|(_, s)| matches!(s, PhaseState::Partial | PhaseState::Skipped))
+            .any(|(_, s, _)| matches!(s, PhaseState::Partial | PhaseState::Skipped))
     }
 
     /// The phases and their states, for `run.json`.
     pub fn records(&self) -> Vec<PhaseRecord> {
         self.states
             .iter()
-            .map(|(p, s)| PhaseRecord {
+            .map(|(p, s, t)| PhaseRecord {
                 phase: p.name().to_string(),
                 state: *s,
+                wall_time_s: *t,
             })
             .collect()
     }
@@ -132,13 +147,13 @@ impl Phases {
         let first = self
             .states
             .iter()
-            .find(|(_, s)| matches!(s, PhaseState::Partial | PhaseState::Skipped))
-            .map_or("-", |(p, _)| p.name());
+            .find(|(_, s, _)| matches!(s, PhaseState::Partial | PhaseState::Skipped))
+            .map_or("-", |(p, _, _)| p.name());
         let skipped = self
             .states
             .iter()
-            .filter(|(_, s)| *s == PhaseState::Skipped)
-            .map(|(p, _)| p.name())
+            .filter(|(_, s, _)| *s == PhaseState::Skipped)
+            .map(|(p, _, _)| p.name())
             .collect();
         (first.to_string(), skipped)
     }
