@@ -423,7 +423,7 @@ fn the_simulation_steps_the_random_drive() {
         "[actuators.entry.drive]\nkind = \"random\"\nrelative_bandwidth = 0.2\ncomponents = 8\n\n[actuators.entry.material]",
     )
     .expect("a random stack drive loads");
-    let model = dither_opt::model::Model::build(&random).expect("model builds");
+    let model = crate::shared::case_study_variant(&random);
     let (index, actuator) = model.actuator("rail-stack").expect("the stack");
     let drive = actuator.actuator.drive(10.0, 10_000.0);
     assert!(matches!(drive, Drive::Random(_)));

@@ -16,6 +16,7 @@ mod input_refusals;
 mod listener;
 mod metrics;
 mod model_cache;
+mod model_reuse;
 mod optimiser_fronts;
 mod optimiser_resolution;
 mod optimiser_run;

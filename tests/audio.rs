@@ -8,15 +8,11 @@
 //! amplitude, about 14 times a 350 Hz tone's largest step at 48 kHz.
 
 use std::f64::consts::PI;
-use std::path::PathBuf;
 
-use dither_opt::model::{DesignPoint, Model};
-use dither_opt::problem::{LoadedProblem, SourceText};
+use dither_opt::model::DesignPoint;
 use dither_opt::report::data::PressureSignal;
 use dither_opt::report::wav::{encode_wavs, loop_steady, MIN_DURATION_S, TARGET_PEAK, WAV_RATE_HZ};
 use dither_opt::run::simulated::{pressure_signal, Simulated};
-
-use crate::run_reliability::fixture::PROBLEM;
 
 const RATE: f64 = WAV_RATE_HZ as f64;
 
@@ -166,12 +162,7 @@ fn start_over_steady(signal: PressureSignal, steady_peak: f64) -> f64 {
 /// the first arrival does not. The real run's pressure passes the same check.
 #[test]
 fn a_wav_starts_without_the_retarded_sums_startup() {
-    let loaded = LoadedProblem::from_source(
-        SourceText::new("cut-down.toml", PROBLEM.as_str()),
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("problems"),
-    )
-    .expect("the cut-down case study loads");
-    let model = Model::build(&loaded).expect("model");
+    let model = &*crate::shared::CUT_DOWN;
     let radiator = &model.radiator;
     let (first, settled) = (radiator.first_arrival_sample(), radiator.settled_sample());
 

@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use dither_opt::model::{DesignPoint, DesignProblem, Model};
+use dither_opt::model::{DesignPoint, DesignProblem};
 use dither_opt::optimise::Evaluator;
 use dither_opt::pareto::Resolution;
 use dither_opt::problem::{LoadedProblem, SourceText, CASE_STUDY_TOML};
@@ -32,7 +32,7 @@ fn effort_is_the_third_objective_and_is_the_drives_reactive_power() {
     )
     .expect("the case study with the effort objective loads");
     assert!(loaded.problem.design.effort_objective);
-    let model = Model::build(&loaded).expect("model");
+    let model = crate::shared::case_study_variant(&loaded);
     let problem = DesignProblem::new(&model);
     assert_eq!(problem.n_objectives(), 3);
     // The shipped 0.1 dB front resolution on both levels, and on the effort as a level.

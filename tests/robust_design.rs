@@ -73,7 +73,9 @@ fn shipped_example_is_the_case_study_plus_the_robust_section() {
 /// The shortened robust example, built once for the tests of this file.
 fn model() -> &'static Model {
     static MODEL: OnceLock<Model> = OnceLock::new();
-    MODEL.get_or_init(|| Model::build(&load(&shortened(&robust_text())).unwrap()).unwrap())
+    MODEL.get_or_init(|| {
+        crate::shared::case_study_variant(&load(&shortened(&robust_text())).unwrap())
+    })
 }
 
 #[test]

@@ -3,7 +3,7 @@
 //! the issue's; the integrator is exact per block, so what converges here is the linear
 //! interpolation of the contact forces over a step and the radiation's fractional delays.
 
-use dither_opt::model::{DesignPoint, Model};
+use dither_opt::model::DesignPoint;
 use dither_opt::problem::{LoadedProblem, SourceText, CASE_STUDY_TOML};
 
 fn baseline_at(sample_rate_hz: f64) -> (f64, f64) {
@@ -14,7 +14,7 @@ fn baseline_at(sample_rate_hz: f64) -> (f64, f64) {
     let base = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("problems");
     let loaded = LoadedProblem::from_source(SourceText::new("case-study.toml", text), base)
         .expect("case study with another sample rate");
-    let model = Model::build(&loaded).expect("model");
+    let model = crate::shared::case_study_variant(&loaded);
     let outcome = model.evaluate(&DesignPoint::BASELINE);
     assert!(outcome.state.is_physical(), "{}", outcome.state.describe());
     let m = outcome.metrics.expect("metrics");

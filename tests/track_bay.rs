@@ -3,9 +3,7 @@
 //! squeal's growth over the bay (src/model/bay.rs).
 
 use dither_opt::model::bay::squeal_over_bay;
-use dither_opt::model::Model;
 use dither_opt::problem::track::TrackInput;
-use dither_opt::problem::{LoadedProblem, SourceText};
 use dither_opt::track::bay::{bay_intervals, half_bay_rule, BAY_TOLERANCE};
 use dither_opt::track::{
     log_grid, ContactPosition, Direction, RailFe, RailPoint, RailSection, Receptance, TrackModel,
@@ -323,18 +321,14 @@ fn bad_contact_position_names_its_key() {
 /// eigenvalue shift is linear in it, and an average of the frozen shifts lies within them.
 #[test]
 fn squeal_over_bay_on_cut_down_case_study() {
-    let base = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("problems");
-    let text = crate::run_reliability::fixture::PROBLEM.clone();
-    let loaded =
-        LoadedProblem::from_source(SourceText::new("cut-down.toml", text), base).expect("loads");
-    let model = Model::build(&loaded).expect("builds");
+    let model = &*crate::shared::CUT_DOWN;
     let mode = model
         .wheel
         .modes
         .iter()
         .position(|m| m.nodal_diameters == 2 && m.nodal_circles == 0)
         .expect("a (2,0) mode");
-    let bay = squeal_over_bay(&model, mode, 4)
+    let bay = squeal_over_bay(model, mode, 4)
         .expect("builds")
         .expect("FE track");
     assert_eq!(bay.frozen.len(), 5);

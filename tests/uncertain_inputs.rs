@@ -127,7 +127,7 @@ fn model() -> &'static Model {
             )
             .replacen("element_size = 0.010", "element_size = 0.02", 1)
             .replacen("max_nodal_diameters = 40", "max_nodal_diameters = 6", 1);
-        Model::build(&load(&text).expect("loads")).expect("builds")
+        crate::shared::case_study_variant(&load(&text).expect("loads"))
     })
 }
 

@@ -285,6 +285,9 @@ fn decode(payload: &[u8], key: &str) -> Result<Components, String> {
 
 fn assemble(loaded: &LoadedProblem, c: Components) -> Model {
     let (wheel, track, contact, radiator, far_field, listener, actuators, settings, metrics, f) = c;
+    // The entry is the build of `loaded`; should a data file have become unreadable since,
+    // its components are simply not reused.
+    let keys = super::BuildKeys::of(loaded, settings.sample_rate).unwrap_or_default();
     Model {
         loaded: loaded.clone(),
         wheel,
@@ -297,6 +300,7 @@ fn assemble(loaded: &LoadedProblem, c: Components) -> Model {
         settings,
         metrics,
         tracking_factor: f,
+        keys,
     }
 }
 

@@ -19,6 +19,7 @@ mod coupling;
 mod design_problem;
 mod evaluate;
 pub mod listen;
+mod reuse;
 mod seeds;
 mod vary;
 
@@ -28,6 +29,7 @@ pub use design_problem::{DesignProblem, CONSTRAINTS, SEED_AMPLITUDE_FRACTIONS, S
 pub use evaluate::{
     steady_figures, ConditionFigures, DesignOutcome, DesignPoint, RobustFigures, SteadyFigures,
 };
+use reuse::BuildKeys;
 pub use seeds::{resonance_frequencies, CONTACT_SHARE};
 pub use vary::Variation;
 
@@ -152,21 +154,47 @@ pub struct Model {
     /// design variable f0: (1 + wheel_frequency_shift) (1 + tracking_error) of a scenario
     /// ([`Variation`]), 1 for the problem's own wheel.
     pub tracking_factor: f64,
+    /// What each component was built from, for [`Model::build_reusing`].
+    keys: BuildKeys,
 }
 
 impl Model {
     /// Builds every component of a loaded problem.
     pub fn build(loaded: &LoadedProblem) -> Result<Model, ModelError> {
+        Self::build_beside(loaded, None)
+    }
+
+    /// Builds a loaded problem that differs from `base`'s in some inputs: the components
+    /// whose inputs are the same (wheel modes, track fits, radiators, the catalogue's
+    /// bodies; `src/model/reuse.rs`) are taken from `base`, the others built. The result
+    /// is the model [`Model::build`] gives, at the cost of what changed.
+    pub fn build_reusing(loaded: &LoadedProblem, base: &Model) -> Result<Model, ModelError> {
+        Self::build_beside(loaded, Some(base))
+    }
+
+    fn build_beside(loaded: &LoadedProblem, base: Option<&Model>) -> Result<Model, ModelError> {
         let p = &loaded.problem;
         let band_top = p.highest_frequency();
         let files = loaded.data_files()?;
         let (modal_text, imported) = (files.modal_text, files.receptance);
+        let settings = sim_settings(loaded);
+        let keys = BuildKeys::of(loaded, settings.sample_rate)?;
+        // The component of `base` built from the same inputs, if any.
+        let reusable = |key: fn(&BuildKeys) -> Option<reuse::BuildKey>| {
+            base.filter(|b| reuse::same(key(&keys), key(&b.keys)))
+        };
         // The wheel's finite elements and the track's fit are independent: side by side (the
         // fit runs on one thread while the wheel's harmonics take the others).
         let band = crate::track::fit_band(p);
         let (wheel, track) = rayon::join(
-            || build_wheel(loaded, modal_text.as_deref(), band_top, &[]),
-            || TrackModel::build(&p.track, imported.as_ref(), band, None),
+            || match reusable(|k| k.wheel) {
+                Some(b) => Ok(b.wheel.clone()),
+                None => build_wheel(loaded, modal_text.as_deref(), band_top, &[]),
+            },
+            || match reusable(|k| k.track) {
+                Some(b) => Ok(b.track.clone()),
+                None => TrackModel::build(&p.track, imported.as_ref(), band, None),
+            },
         );
         let (wheel, track) = (wheel?, track?);
         let contact = Contact::build(
@@ -175,12 +203,17 @@ impl Model {
             p.operating.speed(),
             p.wheel.rolling_radius,
         )?;
-        let settings = sim_settings(loaded);
         let (radiator, (far_field, listener)) = rayon::join(
-            || radiator_for(loaded, &wheel, settings.sample_rate),
+            || match reusable(|k| k.radiator) {
+                Some(b) => Ok(b.radiator.clone()),
+                None => radiator_for(loaded, &wheel, settings.sample_rate),
+            },
             || {
                 rayon::join(
-                    || far_field_for(loaded, &wheel),
+                    || match reusable(|k| k.far_field) {
+                        Some(b) => Ok(Arc::clone(&b.far_field)),
+                        None => far_field_for(loaded, &wheel),
+                    },
                     || listen::Listener::build(p, Some(&track), wheel.rolling_radius),
                 )
             },
@@ -188,18 +221,31 @@ impl Model {
         let (radiator, far_field, listener) = (radiator?, far_field?, listener?);
         let mut actuators = Vec::new();
         let mut patched = PatchedBodies::default();
-        for actuator in crate::actuator::build_catalogue(&p.actuators)? {
-            actuators.push(build_actuator(
-                loaded,
-                actuator,
-                &wheel,
-                &far_field,
-                &track,
-                modal_text.as_deref(),
-                imported.as_ref(),
-                settings.sample_rate,
-                &mut patched,
-            )?);
+        for (actuator, key) in crate::actuator::build_catalogue(&p.actuators)?
+            .into_iter()
+            .zip(&keys.actuators)
+        {
+            let same = base.and_then(|b| {
+                b.keys
+                    .actuators
+                    .iter()
+                    .position(|theirs| reuse::same(*key, *theirs))
+                    .map(|j| b.actuators[j].clone())
+            });
+            actuators.push(match same {
+                Some(built) => built,
+                None => build_actuator(
+                    loaded,
+                    actuator,
+                    &wheel,
+                    &far_field,
+                    &track,
+                    modal_text.as_deref(),
+                    imported.as_ref(),
+                    settings.sample_rate,
+                    &mut patched,
+                )?,
+            });
         }
         Ok(Model {
             loaded: loaded.clone(),
@@ -213,6 +259,7 @@ impl Model {
             settings,
             metrics: MetricsSettings::from_input(&p.radiation, p.simulation.window),
             tracking_factor: 1.0,
+            keys,
         })
     }
 

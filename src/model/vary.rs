@@ -13,6 +13,8 @@ impl Model {
     /// file's are (a negative speed is an error, not a silent clamp).
     pub fn varied(&self, variation: &Variation) -> Result<Model, ModelError> {
         let mut model = self.clone();
+        // Its components are no longer what its inputs build.
+        model.keys = super::BuildKeys::default();
         let p = &mut model.loaded.problem;
         if let Some(speed) = variation.speed_kmh {
             p.operating.speed_kmh = speed;

@@ -37,7 +37,7 @@ fn rebuilt(model: &Model, change: Change) -> Result<Model, String> {
             p.contact.contact_angle_deg = angle_deg;
         }
     }
-    Model::build(&loaded).map_err(|e| e.to_string())
+    Model::build_reusing(&loaded, model).map_err(|e| e.to_string())
 }
 
 /// The rows: the problem file's model (its `outcomes` of `designs` and its `stability`,
