@@ -16,6 +16,10 @@
 //!
 //! Physical components (`wheel`, `track`, `contact`, `actuator`, `radiation`) each turn their
 //! section of the problem file into a built component; the integrator in `sim` couples them.
+//! `problem` is the schema and the parsers only and imports nothing from the physics (only
+//! the leaf `numerics`): an input type a component also computes with (the rail section, the
+//! supports, a weighting) is defined in `problem`, and the component re-exports it and adds
+//! its physics in its own `impl` blocks.
 //! The studies (`run`, `validate`, `study`) are library functions over a problem or a built
 //! model; they print nothing and write nothing, and `report` renders and writes what they
 //! return. The binary's `cli` only parses arguments, shows progress and prints. Units are SI

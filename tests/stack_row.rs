@@ -7,16 +7,12 @@ use dither_opt::track::{decay_rate, log_grid, Direction, RailFe, RailPoint, Rece
 
 fn lateral_fe(top_hz: f64) -> RailFe {
     let input = TrackInput::paper_case_study();
-    input
-        .rail_fe(Direction::Lateral(input.lateral), top_hz)
-        .expect("builds")
+    RailFe::from_input(&input, Direction::Lateral(input.lateral), top_hz).expect("builds")
 }
 
 fn vertical_fe(top_hz: f64) -> RailFe {
     let input = TrackInput::paper_case_study();
-    input
-        .rail_fe(Direction::Vertical(input.vertical), top_hz)
-        .expect("builds")
+    RailFe::from_input(&input, Direction::Vertical(input.vertical), top_hz).expect("builds")
 }
 
 fn relative(a: nalgebra::Complex<f64>, b: nalgebra::Complex<f64>) -> f64 {
@@ -418,13 +414,12 @@ fn stack_elongation_is_the_transfer_response_to_the_contact_force() {
     let force: Vec<f64> = time.iter().map(|t| 1e3 * (w * t).sin()).collect();
     let drive = position.drive(f);
     let y = position.stack_displacements(&force, rate, &time, &drive, 0.0, &[0.0]);
-    let fe = p
-        .track
-        .rail_fe(
-            dither_opt::track::Direction::Lateral(p.track.lateral),
-            band[1],
-        )
-        .expect("fe");
+    let fe = RailFe::from_input(
+        &p.track,
+        dither_opt::track::Direction::Lateral(p.track.lateral),
+        band[1],
+    )
+    .expect("fe");
     let h = fe
         .transfer_matrix(&[f], &position.transfer.points)
         .expect("solves")

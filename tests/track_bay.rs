@@ -21,11 +21,9 @@ const CHECK_HZ: [f64; 7] = [100.0, 140.0, 350.0, 470.0, 1000.0, 2000.0, 3000.0];
 
 fn both_directions(input: &TrackInput, top_hz: f64) -> [RailFe; 2] {
     [
-        input
-            .rail_fe(Direction::Vertical(input.vertical), top_hz)
+        RailFe::from_input(input, Direction::Vertical(input.vertical), top_hz)
             .expect("UIC60 is built in"),
-        input
-            .rail_fe(Direction::Lateral(input.lateral), top_hz)
+        RailFe::from_input(input, Direction::Lateral(input.lateral), top_hz)
             .expect("UIC60 is built in"),
     ]
 }
@@ -160,8 +158,7 @@ fn smeared_support_average_equals_point_value() {
     section.shear_coefficient_vertical = 1e4;
     input.section = Some(section);
     let support = input.vertical;
-    let mut fe = input
-        .rail_fe(Direction::Vertical(support), 2000.0)
+    let mut fe = RailFe::from_input(&input, Direction::Vertical(support), 2000.0)
         .expect("UIC60 is built in");
     fe.smeared = true;
     fe.contact = ContactPosition::AboveSleeper;

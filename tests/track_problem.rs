@@ -2,7 +2,7 @@
 //! values are reported at their key.
 
 use dither_opt::problem::{LoadedProblem, SourceText, CASE_STUDY_TOML};
-use dither_opt::track::{LateralSupport, VerticalSupport};
+use dither_opt::track::{LateralSupport, RailSection, VerticalSupport};
 
 #[test]
 fn case_study_track_is_table6() {
@@ -11,7 +11,7 @@ fn case_study_track_is_table6() {
     assert_eq!(t.vertical, VerticalSupport::paper_table6());
     assert_eq!(t.lateral, LateralSupport::paper_table6());
     assert_eq!(t.sleeper_spacing, 0.6);
-    assert_eq!(t.rail_section().expect("built in").area, 76.70e-4);
+    assert_eq!(RailSection::from_input(t).expect("built in").area, 76.70e-4);
 }
 
 #[test]

@@ -7,7 +7,7 @@
 //! H = 1 / (8 EI β³).
 
 use dither_opt::problem::track::TrackInput;
-use dither_opt::track::{log_grid, Direction, RailSection};
+use dither_opt::track::{log_grid, Direction, RailFe, RailSection};
 use nalgebra::Complex;
 
 #[test]
@@ -23,8 +23,7 @@ fn smeared_fe_matches_euler_bernoulli_winkler_beam() {
     section.shear_coefficient_vertical = 1e4;
     input.section = Some(section);
     let support = input.vertical;
-    let mut fe = input
-        .rail_fe(Direction::Vertical(support), 2000.0)
+    let mut fe = RailFe::from_input(&input, Direction::Vertical(support), 2000.0)
         .expect("UIC60 is built in");
     fe.smeared = true;
     let grid = log_grid(10.0, 150.0, 60);
@@ -64,8 +63,7 @@ fn smeared_transfer_matches_winkler_closed_form() {
     section.shear_coefficient_vertical = 1e4;
     input.section = Some(section);
     let support = input.vertical;
-    let mut fe = input
-        .rail_fe(Direction::Vertical(support), 2000.0)
+    let mut fe = RailFe::from_input(&input, Direction::Vertical(support), 2000.0)
         .expect("UIC60 is built in");
     fe.smeared = true;
     let grid = log_grid(10.0, 150.0, 30);

@@ -7,7 +7,7 @@ use dither_opt::model::to_contact_frame;
 use dither_opt::problem::track::TrackInput;
 use dither_opt::sim::stability::analyse;
 use dither_opt::sim::{ContactState, CoupledSystem, DitherDrive, NormalContact, Oscillator};
-use dither_opt::track::{log_grid, Direction, RailSection, TrackModel};
+use dither_opt::track::{log_grid, Direction, RailFe, RailSection, TrackModel};
 use nalgebra::Complex;
 
 /// The FE's two cross terms come from separate solves (a roll moment's head displacement,
@@ -19,11 +19,9 @@ use nalgebra::Complex;
 #[test]
 fn cross_receptance_is_reciprocal_and_vanishes_centred() {
     let input = TrackInput::paper_case_study();
-    let lateral = input
-        .rail_fe(Direction::Lateral(input.lateral), 5000.0)
+    let lateral = RailFe::from_input(&input, Direction::Lateral(input.lateral), 5000.0)
         .expect("UIC60 is built in");
-    let vertical = input
-        .rail_fe(Direction::Vertical(input.vertical), 5000.0)
+    let vertical = RailFe::from_input(&input, Direction::Vertical(input.vertical), 5000.0)
         .expect("UIC60 is built in");
     let grid = log_grid(50.0, 5000.0, 40);
     let hv = dither_opt::track::Receptance {
@@ -69,9 +67,8 @@ fn cross_receptance_matches_torsion_on_elastic_foundation() {
     section.centroid_height = 0.0;
     input.section = Some(section.clone());
     let support = input.lateral;
-    let mut fe = input
-        .rail_fe(Direction::Lateral(support), 2000.0)
-        .expect("section given");
+    let mut fe =
+        RailFe::from_input(&input, Direction::Lateral(support), 2000.0).expect("section given");
     fe.smeared = true;
     let grid = log_grid(20.0, 1000.0, 30);
     let offset = 0.015;

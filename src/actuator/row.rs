@@ -115,7 +115,7 @@ impl StackRow {
         if base.lateral_fe.is_none() {
             return Ok(None);
         }
-        let fe = input.rail_fe(Direction::Lateral(input.lateral), base.band_hz[1])?;
+        let fe = RailFe::from_input(input, Direction::Lateral(input.lateral), base.band_hz[1])?;
         let grid = base.lateral_receptance_without_spring.frequencies.clone();
         let positions = stack
             .passing_offsets()

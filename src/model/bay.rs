@@ -15,7 +15,7 @@ use super::{track_oscillators, Model, ModelError};
 use crate::problem::track::TrackInput;
 use crate::sim::stability::{analyse, Eigenvalue, StabilityReport};
 use crate::track::bay::half_bay_rule;
-use crate::track::{ContactPosition, Direction, TrackModel};
+use crate::track::{ContactPosition, Direction, RailFe, TrackModel};
 
 /// The linearised system with the track of one contact position (or the bay average).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -209,11 +209,9 @@ pub fn squeal_over_bay(
     let rule = half_bay_rule(intervals);
     let fractions: Vec<f64> = rule.iter().map(|r| r.0).collect();
     let weights: Vec<f64> = rule.iter().map(|r| r.1).collect();
-    let vertical = input
-        .rail_fe(Direction::Vertical(input.vertical), band[1])?
+    let vertical = RailFe::from_input(input, Direction::Vertical(input.vertical), band[1])?
         .point_receptances_at(&grid, &fractions)?;
-    let lateral = input
-        .rail_fe(Direction::Lateral(input.lateral), band[1])?
+    let lateral = RailFe::from_input(input, Direction::Lateral(input.lateral), band[1])?
         .point_receptances_at(&grid, &fractions)?;
     let built = [
         ContactPosition::BayAverage,

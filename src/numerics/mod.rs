@@ -1,8 +1,11 @@
 //! Small numerical helpers shared by several layers: nearest values on a grid, the
-//! Euclidean distance, space-filling samples ([`sampling`]). A leaf module: it imports
-//! nothing from the crate.
+//! Euclidean distance, space-filling samples ([`sampling`]), the sampled receptance
+//! ([`receptance`]). A leaf module: it imports nothing from the crate.
 
+pub mod receptance;
 pub mod sampling;
+
+pub use receptance::Receptance;
 
 /// Index of the value of `values` (any order) nearest `x`: the first of equally near ones.
 pub fn nearest_index(values: &[f64], x: f64) -> usize {

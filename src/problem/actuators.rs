@@ -71,7 +71,7 @@ pub struct PatchSetInput {
     /// Wheel web thickness t_w under the patch, m (Eq 17).
     pub web_thickness: f64,
     /// Thickness of the adhesive layer, m. With `bond_shear_modulus`, the moment of Eq 17 is
-    /// reduced by the bond's shear lag ([`crate::actuator::patch::shear_lag_factor`]).
+    /// reduced by the bond's shear lag (`actuator::patch::shear_lag_factor`).
     /// Default: a perfect bond (the paper's pin-force model).
     #[serde(default)]
     pub bond_thickness: Option<f64>,
@@ -243,7 +243,7 @@ pub struct StackSetInput {
     #[serde(default)]
     pub drive: DriveInput,
     /// Mechanical model of the stack: `"rod"` (default), a distributed rod whose first
-    /// quarter-wave resonance and mass load the rail ([`crate::actuator::stack_rod`]), or
+    /// quarter-wave resonance and mass load the rail (`actuator::stack_rod`), or
     /// `"massless"`, the spring of Eq 21 as the paper has it. A stack away from the contact
     /// (a row in the rail FE) is always the spring.
     #[serde(default)]

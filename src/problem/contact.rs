@@ -49,7 +49,7 @@ pub struct ContactInput {
     #[serde(default)]
     pub friction: FrictionInput,
     /// Tangential stiffness of the patch in series with the creep law
-    /// ([`crate::contact::tangential`]): a stiffness in N/m, `"mindlin"` (the elastic
+    /// (`contact::tangential`): a stiffness in N/m, `"mindlin"` (the elastic
     /// patch's no-slip stiffness) or `"simplified-theory"` (Kalker's simplified theory).
     /// Default: none, the creep law acts on the rigid-body slip (the paper's Eq 9).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -146,7 +146,7 @@ pub struct FrictionInput {
         deserialize_with = "super::pair::optional"
     )]
     pub decay_velocities: Option<[f64; 2]>,
-    /// Friction memory ([`crate::contact::memory`]): the time constant of the first-order lag
+    /// Friction memory (`contact::memory`): the time constant of the first-order lag
     /// of the slip speed that sets mu_0, in s, or `"contact-transit"` for the contact
     /// transit time 2a/V. Default: none (the instantaneous law, as in the paper).
     #[serde(default, skip_serializing_if = "Option::is_none")]

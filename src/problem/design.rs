@@ -3,7 +3,7 @@
 //! The design variables are the voltage amplitude V0 and the dither frequency f0 of
 //! Eq 18, searched within the ranges given here, for each catalogue entry named in
 //! `actuators` (the categorical choice). `[design.optimiser]` holds the search and
-//! stopping settings of [`crate::optimise`].
+//! stopping settings of `optimise`.
 
 use serde::{Deserialize, Serialize};
 
@@ -36,7 +36,7 @@ pub struct DesignInput {
     pub effort_objective: bool,
     /// The smallest level difference that counts on the front, dB: designs whose peak and
     /// total SPL (and effort, compared as 10 log10 of the VA) all lie within it share one
-    /// front place (epsilon-box dominance, [`crate::pareto::resolution`]); 0 = every
+    /// front place (epsilon-box dominance, `pareto::resolution`); 0 = every
     /// difference counts. Default 0.1 dB, the display resolution of a sound level meter
     /// (IEC 61672-1). Without it, designs that leave the squeal as it is, and so differ
     /// only in the fourth decimal of a dB, each take a front place.
@@ -92,7 +92,7 @@ pub struct OptimiserInput {
 
 impl Default for OptimiserInput {
     /// The documented defaults; the optimiser's own defaults
-    /// ([`crate::optimise::Settings::from_input`]) are these.
+    /// (`optimise::Settings::from_input`) are these.
     fn default() -> Self {
         Self {
             max_evaluations: 500,

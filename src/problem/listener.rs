@@ -3,7 +3,7 @@
 //! radiating to a microphone at the `[radiation]` receiver's distance and height, over a
 //! pass-by, with the dither's tone and the vehicle's rolling noise (the background) counted.
 //!
-//! Schema only: the pass-by itself is `crate::radiation::passby` and `crate::model` (listen).
+//! Schema only: the pass-by itself is `radiation::passby` and `model` (listen).
 
 use serde::{Deserialize, Serialize};
 
@@ -36,7 +36,7 @@ pub enum HeadlineFigures {
 #[serde(rename_all = "kebab-case")]
 pub enum WheelRadiation {
     /// The real, unbaffled wheel, both faces and the tread, by axisymmetric boundary
-    /// elements per mode (`crate::radiation::wheel_bem`) up to 5 kHz, the baffled face
+    /// elements per mode (`radiation::wheel_bem`) up to 5 kHz, the baffled face
     /// above (default; imported modal files, which carry one face only, use the baffled
     /// face throughout).
     #[default]
@@ -64,7 +64,7 @@ pub enum GroundKind {
 pub struct BackgroundInput {
     /// One-third-octave mid-band frequencies, Hz (IEC 61260-1 nominal values, 25 Hz – 20
     /// kHz). Empty (default): the built-in estimate for a freight wagon
-    /// (`crate::metrics::background`), scaled to `level_dba`.
+    /// (`metrics::background`), scaled to `level_dba`.
     #[serde(default)]
     pub bands_hz: Vec<f64>,
     /// Unweighted level in each band, dB re 20 µPa (same length as `bands_hz`).

@@ -3,8 +3,8 @@
 //!
 //! The receiver is given as an engineer measures it (ISO 3095:2013 pass-by position): lateral
 //! distance from the track centre line and height above the rail head;
-//! [`crate::radiation::Receiver::from_input`] turns it into the wheel-centre coordinates of
-//! [`crate::radiation`]. Schema only: the radiation components build themselves from it.
+//! `radiation::Receiver::from_input` turns it into the wheel-centre coordinates of
+//! `radiation`. Schema only: the radiation components build themselves from it.
 
 use serde::{Deserialize, Serialize};
 
@@ -64,7 +64,7 @@ pub struct RadiationInput {
     /// Along-track position of the receiver relative to the wheel centre, m (positive in the
     /// rolling direction). Default 0 (receiver abreast of the wheel). Abreast of the wheel
     /// the receiver is near the wheel axis, where modes with nodal diameters radiate least
-    /// (see [`crate::radiation`]); a pass-by sees the wheel at every offset.
+    /// (see `radiation`); a pass-by sees the wheel at every offset.
     #[serde(default)]
     pub along_track_offset: f64,
     /// Air density ρ₀, kg/m³. Default 1.21 kg/m³ (MODEL.md Sec 8).
@@ -74,7 +74,7 @@ pub struct RadiationInput {
     #[serde(default = "default_speed_of_sound")]
     pub speed_of_sound: f64,
     /// Rings of the face mesh. Default: automatic, every element below a sixth of the
-    /// wavelength at the band top (see [`crate::radiation::FaceMesh::automatic`]).
+    /// wavelength at the band top (see `radiation::FaceMesh::automatic`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rings: Option<usize>,
     /// Angular segments of the face mesh. Default: automatic, as `rings`.
@@ -91,7 +91,7 @@ pub struct RadiationInput {
     /// Whether the peak and total SPL (the optimiser's objectives) count the dither's own
     /// tone at f0 and its harmonics: "counted" (default: what the receiver hears) or
     /// "excluded" (the squeal alone, as the paper compares; the tone's level is still
-    /// reported). Squeal yes/no never counts the tone. See [`crate::metrics::DitherTone`].
+    /// reported). Squeal yes/no never counts the tone. See [`DitherTone`].
     #[serde(default)]
     pub dither_tone: DitherTone,
 }

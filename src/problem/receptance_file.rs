@@ -20,7 +20,7 @@
 use nalgebra::Complex;
 
 use super::{LoadedProblem, ProblemError};
-use crate::track::Receptance;
+use crate::numerics::Receptance;
 
 /// Receptances read from a CSV file.
 #[derive(Debug, Clone, PartialEq)]

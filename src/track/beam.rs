@@ -38,24 +38,12 @@ use super::blocks::{Block, NodeVector, TridiagonalWorkspace, TwoPort};
 use super::section::{RailMaterial, RailSection};
 use super::supports::{LateralSupport, SupportDamping, VerticalSupport};
 use super::TrackError;
+pub use crate::problem::track::ContactPosition;
+use crate::problem::track::TrackInput;
 
 /// Per frequency, the row-major point matrix of several loads at the contact
 /// ([`RailFe::solve_loads`]).
 pub type PointMatrices = Vec<Vec<Complex<f64>>>;
-
-/// Where the wheel contacts the rail.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ContactPosition {
-    /// Mid-way between two sleepers (the default).
-    Midspan,
-    /// Directly above a sleeper.
-    AboveSleeper,
-    /// Rolling over the sleeper bay: the point receptance averaged over the contact's
-    /// positions in one bay ([`super::bay`]). The key-node responses (transfer receptances
-    /// along the rail, the decay rate) are those of the contact above a sleeper.
-    BayAverage,
-}
 
 /// Mesh and extent of the FE model.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -228,6 +216,31 @@ impl RailFe {
             smeared: false,
             damping: SupportDamping::Viscous,
         }
+    }
+
+    /// The FE of one direction of the `[track]` input, meshed for `top_frequency_hz`: its
+    /// rail section (an unknown built-in name is an error), steel, sleeper spacing, contact
+    /// position, mesh settings and support damping.
+    pub fn from_input(
+        input: &TrackInput,
+        direction: Direction,
+        top_frequency_hz: f64,
+    ) -> Result<RailFe, TrackError> {
+        let mut fe = RailFe::new(
+            RailSection::from_input(input)?,
+            input.material,
+            direction,
+            input.sleeper_spacing,
+            input.contact_position,
+            MeshSettings {
+                elements_per_wavelength: input.model.elements_per_wavelength,
+                near_bays: input.model.near_bays,
+                doublings: input.model.doublings,
+            },
+            top_frequency_hz,
+        );
+        fe.damping = input.support_damping;
+        Ok(fe)
     }
 
     /// Element length, m.

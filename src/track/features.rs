@@ -1,7 +1,7 @@
 //! Features of a track receptance used to check it against published track data: the
 //! pinned-pinned frequency, resonance peaks and the decay rate along the rail.
 
-use super::beam::{ContactPosition, Direction, FeResponse};
+use super::beam::{ContactPosition, Direction, FeResponse, RailFe};
 use super::receptance::{decay_rate, log_grid, Receptance};
 use super::TrackError;
 use crate::problem::track::TrackInput;
@@ -16,7 +16,7 @@ pub fn pinned_pinned_from_fe(
     points: usize,
 ) -> Result<f64, TrackError> {
     let grid = log_grid(search_hz[0], search_hz[1], points);
-    let mut fe = input.rail_fe(direction, search_hz[1])?;
+    let mut fe = RailFe::from_input(input, direction, search_hz[1])?;
     fe.contact = ContactPosition::Midspan;
     let mid = fe.solve(&grid)?.point();
     fe.contact = ContactPosition::AboveSleeper;

@@ -178,7 +178,7 @@ impl TrackModel {
         let grid = log_grid(band_hz[0], band_hz[1], input.model.frequency_points);
         // The point receptance at the contact and the key-node responses of one direction.
         let fe = |direction: Direction| -> Result<(Receptance, FeResponse), TrackError> {
-            let rail = input.rail_fe(direction, band_hz[1])?;
+            let rail = RailFe::from_input(input, direction, band_hz[1])?;
             let resp = rail.solve(&grid)?;
             let point = match rail.contact {
                 ContactPosition::BayAverage => {
@@ -229,7 +229,7 @@ impl TrackModel {
                     "a contact offset needs the FE track (the receptance is imported)",
                 ));
             }
-            let rail = input.rail_fe(Direction::Lateral(input.lateral), band_hz[1])?;
+            let rail = RailFe::from_input(input, Direction::Lateral(input.lateral), band_hz[1])?;
             let bare = rail.receptance_matrix(&vertical_receptance, input.contact_offset)?;
             let spring =
                 lateral_spring_at_contact.map(|k| move |_: f64| nalgebra::Complex::new(k, 0.0));

@@ -3,14 +3,7 @@
 
 use nalgebra::Complex;
 
-/// A receptance sampled over frequency.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Receptance {
-    /// Frequencies, Hz, strictly increasing.
-    pub frequencies: Vec<f64>,
-    /// Complex receptance (displacement / force), m/N, one per frequency.
-    pub values: Vec<Complex<f64>>,
-}
+pub use crate::numerics::Receptance;
 
 impl Receptance {
     /// The point receptance with a spring of `stiffness` (N/m) from the same point to

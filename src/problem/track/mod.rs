@@ -1,16 +1,36 @@
 //! `[track]`: rail, supports, FE settings, passive fit, or an imported receptance (paper
 //! Tables 5, 6; MODEL.md Sec 5). Defaults are the paper's case study (UIC60 on concrete
 //! sleepers every 0.6 m, Table 6 per rail seat).
+//!
+//! Schema only: the rail FE and the passive fit build themselves from it in the track.
 
 use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
+mod fit;
+mod rail;
+mod supports;
+
+pub use fit::FitSettings;
+pub use rail::{RailMaterial, RailSection};
+pub use supports::{LateralSupport, SupportDamping, VerticalSupport};
+
 use super::Validator;
-use crate::track::{
-    ContactPosition, Direction, FitSettings, LateralSupport, MeshSettings, RailFe, RailMaterial,
-    RailSection, SupportDamping, TrackError, VerticalSupport,
-};
+
+/// Where the wheel contacts the rail.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactPosition {
+    /// Mid-way between two sleepers (the default).
+    Midspan,
+    /// Directly above a sleeper.
+    AboveSleeper,
+    /// Rolling over the sleeper bay: the point receptance averaged over the contact's
+    /// positions in one bay (MODEL.md Sec 5). The key-node responses (transfer receptances
+    /// along the rail, the decay rate) are those of the contact above a sleeper.
+    BayAverage,
+}
 
 /// The track section of the problem file.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -142,43 +162,6 @@ impl TrackInput {
             fit: FitSettings::default(),
             contact_offset: 0.0,
         }
-    }
-
-    /// The rail section: `[track.section]` if given, else the built-in `rail`.
-    pub fn rail_section(&self) -> Result<RailSection, TrackError> {
-        match &self.section {
-            Some(s) => Ok(s.clone()),
-            None => RailSection::builtin(&self.rail).ok_or_else(|| TrackError::UnknownSection {
-                name: self.rail.clone(),
-                known: RailSection::BUILTIN_NAMES
-                    .iter()
-                    .map(|s| s.to_string())
-                    .collect(),
-            }),
-        }
-    }
-
-    /// The rail FE of one direction, meshed for `top_frequency_hz`.
-    pub fn rail_fe(
-        &self,
-        direction: Direction,
-        top_frequency_hz: f64,
-    ) -> Result<RailFe, TrackError> {
-        let mut fe = RailFe::new(
-            self.rail_section()?,
-            self.material,
-            direction,
-            self.sleeper_spacing,
-            self.contact_position,
-            MeshSettings {
-                elements_per_wavelength: self.model.elements_per_wavelength,
-                near_bays: self.model.near_bays,
-                doublings: self.model.doublings,
-            },
-            top_frequency_hz,
-        );
-        fe.damping = self.support_damping;
-        Ok(fe)
     }
 
     pub(super) fn validate(&self, v: &mut Validator) {
