@@ -8,6 +8,27 @@ use dither_opt::problem::{LoadedProblem, SourceText};
 
 use crate::run_reliability::fixture::{edit, PROBLEM};
 
+/// The cut-down case study with the case study's fixed-drive patch set added to its
+/// catalogue.
+fn with_patches() -> String {
+    let case = dither_opt::problem::CASE_STUDY_TOML;
+    let entries: Vec<usize> = case
+        .match_indices("[[actuators.entry]]")
+        .map(|(i, _)| i)
+        .collect();
+    let patches = &case[entries[1]..entries[2]];
+    let radiation = PROBLEM
+        .find("# ---------------------------------------------------------------- radiation")
+        .expect("a radiation section");
+    let mut text = PROBLEM.clone();
+    text.insert_str(radiation, patches);
+    edit(
+        &text,
+        "# wheel-patches = [1.0, 200.0]",
+        "wheel-patches = [1.0, 200.0]",
+    )
+}
+
 fn load(text: &str) -> LoadedProblem {
     let base = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("problems");
     LoadedProblem::from_source(SourceText::new("cut-down.toml", text), base).expect("loads")
@@ -61,6 +82,19 @@ fn a_model_built_beside_another_is_the_full_build() {
             let reused = Model::build_reusing(&track, base).expect("builds beside");
             (reused, Model::build(&track).expect("builds"))
         },
+    );
+    // A track change beside a model with patches: the patched wheel's bodies are taken
+    // over, on the new track.
+    let patched = Model::build(&load(&with_patches())).expect("builds with patches");
+    let track_patched = load(&edit(
+        &with_patches(),
+        "pad_stiffness = 350e6",
+        "pad_stiffness = 500e6",
+    ));
+    assert_same(
+        &Model::build_reusing(&track_patched, &patched).expect("builds beside"),
+        &Model::build(&track_patched).expect("builds"),
+        "a track change with patches",
     );
     assert_same(&a.0, &a.1, "a contact change");
     assert_same(&b.0, &b.1, "a track change");

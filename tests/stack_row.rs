@@ -147,17 +147,13 @@ mod common_row {
     use dither_opt::model::Model;
     use dither_opt::problem::{LoadedProblem, SourceText};
     use std::path::PathBuf;
+    use std::sync::LazyLock;
 
-    /// The case study with the text edits `edits` (e.g. the stack entry made a row), a
-    /// coarser wheel mesh (n <= 6, 20 mm elements: the build takes ~2 s instead of ~20 s; the
-    /// comparisons below are between two models of the same wheel) and runs shortened to
-    /// `duration` s (window `window` s) at `sample_rate` Hz.
-    pub fn case_study_with(
-        edits: &[(&str, &str)],
-        duration: f64,
-        window: f64,
-        sample_rate: f64,
-    ) -> Model {
+    /// The case study with the text edits `edits` and a coarser wheel mesh (n <= 6, 20 mm
+    /// elements: the build takes ~2 s instead of ~20 s; the comparisons below are between
+    /// two models of the same wheel), runs shortened to `duration` s (window `window` s) at
+    /// `sample_rate` Hz.
+    fn load(edits: &[(&str, &str)], duration: f64, window: f64, sample_rate: f64) -> LoadedProblem {
         let mut text = dither_opt::problem::CASE_STUDY_TOML.to_string();
         let coarse = [
             ("element_size = 0.010", "element_size = 0.02"),
@@ -175,12 +171,27 @@ mod common_row {
             ),
             1,
         );
-        let loaded = LoadedProblem::from_source(
+        LoadedProblem::from_source(
             SourceText::new("row.toml", &text),
             PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("problems"),
         )
-        .expect("loads");
-        Model::build(&loaded).expect("builds")
+        .expect("loads")
+    }
+
+    /// The coarse case study without edits, which every model below is built beside (its
+    /// wheel modes, and its track where the edits leave the track alone, are taken over).
+    static COARSE: LazyLock<Model> =
+        LazyLock::new(|| Model::build(&load(&[], 0.1, 0.05, 200e3)).expect("builds"));
+
+    /// The coarse case study with the text edits `edits` (e.g. the stack entry made a row),
+    /// built (see [`load`]).
+    pub fn case_study_with(
+        edits: &[(&str, &str)],
+        duration: f64,
+        window: f64,
+        sample_rate: f64,
+    ) -> Model {
+        Model::build_reusing(&load(edits, duration, window, sample_rate), &COARSE).expect("builds")
     }
 }
 

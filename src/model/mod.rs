@@ -230,7 +230,14 @@ impl Model {
                     .actuators
                     .iter()
                     .position(|theirs| reuse::same(*key, *theirs))
-                    .map(|j| b.actuators[j].clone())
+                    .map(|j| {
+                        let mut built = b.actuators[j].clone();
+                        // A patch set's bodies are the wheel's; it runs on this track.
+                        if let Actuator::WheelPatches(_) = built.actuator {
+                            built.track = track.clone();
+                        }
+                        built
+                    })
             });
             actuators.push(match same {
                 Some(built) => built,

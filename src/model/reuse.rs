@@ -14,6 +14,7 @@ use serde::Serialize;
 use sha2::{Digest, Sha256};
 
 use super::ModelError;
+use crate::actuator::Actuator;
 use crate::problem::LoadedProblem;
 
 /// A component's key.
@@ -31,8 +32,8 @@ pub struct BuildKeys {
     /// The plain wheel's far field: the wheel, `[radiation]`, the listener's wheel
     /// radiation.
     pub far_field: Option<BuildKey>,
-    /// Each catalogue entry's bodies, in file order: the entry, the wheel and the track it
-    /// acts on, and what its radiator, row and rotating inputs read.
+    /// Each catalogue entry's bodies, in file order: the entry, the wheel (and for a rail
+    /// stack the track) it acts on, and what its radiator, row and rotating inputs read.
     pub actuators: Vec<Option<BuildKey>>,
 }
 
@@ -63,16 +64,28 @@ impl BuildKeys {
             .iter()
             .map(|actuator| {
                 let (wheel, track) = wheel.zip(track)?;
-                key(
-                    "actuator",
-                    &(
-                        (actuator, wheel, track, &p.track, &modal, &receptance),
-                        (&p.radiation, &p.listener.wheel_radiation, sample_rate_hz),
-                        (band_top, fit_band),
-                        (p.operating.speed(), p.wheel.rolling_radius),
-                        p.simulation.patch_rotation,
+                let acoustics = (&p.radiation, &p.listener.wheel_radiation, sample_rate_hz);
+                let rotation = (p.operating.speed(), p.wheel.rolling_radius);
+                match actuator {
+                    // Patches change the wheel only; the entry carries the plain track,
+                    // which the build puts in ([`super::Model::build_reusing`]).
+                    Actuator::WheelPatches(_) => key(
+                        "wheel patches",
+                        &(
+                            (actuator, wheel, &modal, band_top),
+                            acoustics,
+                            (rotation, p.simulation.patch_rotation),
+                        ),
                     ),
-                )
+                    Actuator::RailStack(_) => key(
+                        "rail stack",
+                        &(
+                            (actuator, wheel, track, &p.track, &receptance),
+                            acoustics,
+                            (band_top, fit_band),
+                        ),
+                    ),
+                }
             })
             .collect();
         Ok(Self {
