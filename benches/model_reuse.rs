@@ -19,6 +19,9 @@ mod cpu;
 /// Alternating rounds.
 const ROUNDS: usize = 2;
 
+/// A change of the case study, named.
+type Variant = (&'static str, fn(&mut dither_opt::problem::Problem));
+
 /// Wall and process CPU time (s) of `build` and its model.
 fn timed(build: impl FnOnce() -> Model) -> (f64, f64, Model) {
     let cpu0 = cpu::process_times().map_or(f64::NAN, |c| c.0);
@@ -35,7 +38,7 @@ fn timed(build: impl FnOnce() -> Model) -> (f64, f64, Model) {
 fn main() {
     let base = Model::build(&LoadedProblem::load(None).expect("the case study loads"))
         .expect("the case study builds");
-    let variants: [(&str, fn(&mut dither_opt::problem::Problem)); 3] = [
+    let variants: [Variant; 3] = [
         ("contact: rail shear strength -5 %", |p| {
             let f = &mut p.contact.friction;
             f.rail_shear_strength = f.rail_shear_strength.map(|t| 0.95 * t);

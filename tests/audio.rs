@@ -198,7 +198,7 @@ fn a_wav_starts_without_the_retarded_sums_startup() {
     let raw_start = peak(&raw[first..(first + (0.05 * rate) as usize).min(n)]) / steady_peak;
     assert!(raw_start > 1.5, "{raw_start}");
 
-    let sim = Simulated::of(&model, "baseline", &DesignPoint::BASELINE);
+    let sim = Simulated::of(model, "baseline", &DesignPoint::BASELINE);
     assert_eq!(
         sim.pressure.len(),
         sim.output.window.len() - settled,
