@@ -41,6 +41,7 @@ mod tangential_compliance;
 mod track_bay;
 mod track_case_study;
 mod track_fit;
+mod track_fit_stiff;
 mod track_problem;
 mod track_receptance_file;
 mod track_winkler;

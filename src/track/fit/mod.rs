@@ -30,7 +30,15 @@
 //!    `highest_pole_multiple` times the band top). Each term's peak mobility
 //!    `r_k / (2ζ_kω_k)` is also capped at twice the target's largest mobility (over the top
 //!    octave for terms above the band top): terms beyond the data would otherwise become
-//!    large unphysical resonances.
+//!    large unphysical resonances. A result with a term inside the band whose peak
+//!    `−Im H`, `r_k / (2ζ_kω_k²)`, exceeds twice the data's over the term's half-power band
+//!    (every term adds to −Im H, so the fit's −Im H exceeds the data's there: a resonance
+//!    the data does not have) is relocated again with that dissipation held under the cap.
+//!    A stiff, nearly real receptance (a near-rigid support) needs it: its flat compliance
+//!    up to the band top needs a pole far above the top, and within
+//!    `highest_pole_multiple` the fit otherwise offsets the rise towards the terms above
+//!    the top with lightly damped terms just below it. Such data is fitted within 1 dB only
+//!    with a larger `highest_pole_multiple` (4: within 0.9 dB).
 //!
 //! For the case study (UIC60 on 0.6 m sleepers, 50 Hz-20 kHz) this gives at most 0.8 dB
 //! error from 100 Hz to 20 kHz in both directions with 58 terms each, where the fixed-pole
@@ -397,20 +405,44 @@ pub fn fit_passive(
                 PEAK_MOBILITY_FACTOR * peak_mobility(&data, 0.5 * band_hz[1]),
             ],
             band_top_hz: band_hz[1],
+            cap_dissipation: false,
         };
         let effort = RefineEffort {
             passes: settings.relocation_passes,
             iterations: settings.relocation_iterations,
         };
-        refine::refine(
+        let target = settings.target_max_error_db / (20.0 / std::f64::consts::LN_10);
+        let refined = refine::refine(
             &terms,
             &data,
             &emphasis,
             bounds,
             effort,
-            settings.target_max_error_db / (20.0 / std::f64::consts::LN_10),
+            target,
             settings.max_order,
-        )
+        );
+        // A relocated term that dissipates more than the data within its half-power band is
+        // a resonance the data does not have (a stiff, nearly real receptance whose flat
+        // compliance needs a pole far above the band gets lightly damped terms just below
+        // its top): relocate again from the start with every term inside the band held
+        // under the dissipation cap. A result that needs no cap is kept as it is.
+        if refine::invents_resonance(&refined, &data, bounds) {
+            let capped = PoleBounds {
+                cap_dissipation: true,
+                ..bounds
+            };
+            refine::refine(
+                &terms,
+                &data,
+                &emphasis,
+                capped,
+                effort,
+                target,
+                settings.max_order,
+            )
+        } else {
+            refined
+        }
     } else {
         terms
     };

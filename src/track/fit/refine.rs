@@ -9,6 +9,18 @@
 //! The parameters are `ln r_k`, `ln ω_k`, `ln ζ_k`: r_k = e^{ln r_k} > 0 whatever the step,
 //! and the frequencies and damping ratios are clamped to a box (`ζ_k >= ζ_min > 0`,
 //! `ω_k` within the candidate range), so every iterate is passive and stable by construction.
+//!
+//! A term resonating inside the data's band may not dissipate more than the data does
+//! there. Every term adds `−Im H_k(ω) = r_k 2ζ_kω_kω / |D_k|² >= 0` to the fit's `−Im H`, so
+//! a term whose peak `r_k / (2ζ_kω_k²)` exceeds [`DISSIPATION_FACTOR`] times the data's
+//! largest `−Im H` over its half-power band makes the fit's `−Im H` exceed the data's there
+//! by as much: a resonance the data does not have. The log-error objective barely sees it
+//! where the data is nearly real (a lightly damped term near its resonance changes the phase
+//! by a few degrees at most), so without the cap a flat, nearly real receptance (a stiff
+//! support) was fitted with lightly damped terms just below the band top: a flat compliance
+//! up to the band top needs a pole well above it, and the terms within
+//! `highest_pole_multiple` of the top rise towards their resonance (Foster: a lossless
+//! receptance rises with frequency), which only narrow terms below the top can offset.
 
 use nalgebra::{Complex, DMatrix, DVector};
 
@@ -39,21 +51,40 @@ pub(super) struct PoleBounds {
     pub peak_mobility: [f64; 2],
     /// The band top, Hz: terms above it take the second mobility cap.
     pub band_top_hz: f64,
+    /// Whether terms inside the data's band are held under the dissipation cap
+    /// ([`DISSIPATION_FACTOR`]).
+    pub cap_dissipation: bool,
 }
 
-/// The feasible set in the log parameters: a box on `ln ω_k`, `ln ζ_k` and the half-space
-/// `ln r_k − ln ζ_k − ln ω_k <= ln(2 Y_max)` (the peak-mobility cap).
-#[derive(Debug, Clone, Copy)]
+/// Largest peak `−Im H` of one term inside the data's band over the data's largest `−Im H`
+/// within the term's half-power band (the same factor as the peak-mobility cap's).
+const DISSIPATION_FACTOR: f64 = 2.0;
+
+/// The feasible set in the log parameters: a box on `ln ω_k`, `ln ζ_k`, the half-space
+/// `ln r_k − ln ζ_k − ln ω_k <= ln(2 Y_max)` (the peak-mobility cap) and, for terms inside the
+/// data's band, `ln r_k − ln(2ζ_k) − 2 ln ω_k <= ln(c G(ω_k, ζ_k))` (the dissipation cap, c =
+/// [`DISSIPATION_FACTOR`], G the data's largest `−Im H` over the half-power band).
+#[derive(Debug, Clone)]
 struct Feasible {
     lo: [f64; 2],
     hi: [f64; 2],
     ln_two_mobility: [f64; 2],
     ln_band_top: f64,
+    /// `ln ω_j` of the data, increasing.
+    ln_omega: Vec<f64>,
+    /// `−Im H` of the data at each point, m/N; empty without the dissipation cap.
+    dissipation: Vec<f64>,
 }
 
 impl Feasible {
-    fn new(bounds: &PoleBounds) -> Self {
+    fn new(bounds: &PoleBounds, data: &Receptance) -> Self {
         Self {
+            ln_omega: data.frequencies.iter().map(|f| (TWO_PI * f).ln()).collect(),
+            dissipation: if bounds.cap_dissipation {
+                data.values.iter().map(|h| -h.im).collect()
+            } else {
+                Vec::new()
+            },
             lo: [
                 (TWO_PI * bounds.frequency_hz[0]).ln(),
                 bounds.damping_ratio[0].ln(),
@@ -68,12 +99,19 @@ impl Feasible {
     }
 
     /// Projects `x` into the set: frequencies and damping ratios clamped to the box, then a
-    /// term above the mobility cap gets more damping, and a smaller residue if the damping
-    /// is at its top.
+    /// term above the dissipation or the mobility cap gets more damping (both peaks fall as
+    /// 1/ζ, and the half-power band widens), and a smaller residue if the damping is at its
+    /// top.
     fn project(&self, x: &mut DVector<f64>) {
         for k in 0..x.len() / 3 {
             x[3 * k + 1] = x[3 * k + 1].clamp(self.lo[0], self.hi[0]);
             x[3 * k + 2] = x[3 * k + 2].clamp(self.lo[1], self.hi[1]);
+            let excess = self.dissipation_excess(x, k);
+            if excess > 0.0 {
+                let raise = excess.min(self.hi[1] - x[3 * k + 2]);
+                x[3 * k + 2] += raise;
+                x[3 * k] -= excess - raise;
+            }
             let excess = self.excess(x, k);
             if excess > 0.0 {
                 let raise = excess.min(self.hi[1] - x[3 * k + 2]);
@@ -93,10 +131,32 @@ impl Feasible {
         x[3 * k] - x[3 * k + 2] - x[3 * k + 1] - cap
     }
 
+    /// `ln(r_k / (2 ζ_k ω_k²)) − ln(c G)` for a term inside the data's band (positive above
+    /// the cap; −∞ without the cap), where G is the data's largest `−Im H` over the points within the term's
+    /// half-power band `|ln(ω/ω_k)| <= ζ_k` and the two points either side of ω_k (the grid
+    /// may be coarser than a narrow band); −∞ for a term outside the band. A band where the
+    /// data dissipates nothing admits no term (G floored at the smallest positive number).
+    fn dissipation_excess(&self, x: &DVector<f64>, k: usize) -> f64 {
+        let (ln_w, zeta) = (x[3 * k + 1], x[3 * k + 2].exp());
+        let n = self.dissipation.len();
+        if n < 2 || ln_w < self.ln_omega[0] || ln_w > self.ln_omega[n - 1] {
+            return f64::NEG_INFINITY;
+        }
+        let above = self.ln_omega.partition_point(|&l| l < ln_w).clamp(1, n - 1);
+        let start = self.ln_omega.partition_point(|&l| l < ln_w - zeta);
+        let end = self.ln_omega.partition_point(|&l| l <= ln_w + zeta);
+        let widest = start.min(above - 1)..end.max(above + 1);
+        let largest = self.dissipation[widest]
+            .iter()
+            .fold(0.0f64, |a, &b| a.max(b))
+            .max(f64::MIN_POSITIVE);
+        x[3 * k] - (2.0 * zeta).ln() - 2.0 * ln_w - (DISSIPATION_FACTOR * largest).ln()
+    }
+
     /// True when parameter `i` sits on a bound that its descent direction `-g` leaves.
     fn holds(&self, x: &DVector<f64>, i: usize, g: f64) -> bool {
         let k = i / 3;
-        let on_cap = self.excess(x, k) >= -1e-12;
+        let on_cap = self.excess(x, k) >= -1e-12 || self.dissipation_excess(x, k) >= -1e-12;
         match i % 3 {
             // Raising r_k (g < 0) pushes into the cap.
             0 => on_cap && g < 0.0,
@@ -105,6 +165,30 @@ impl Feasible {
         }
     }
 }
+
+/// True when a term of `terms` inside the band of `data` has a peak `−Im H` above
+/// [`DISSIPATION_FACTOR`] times the data's largest over its half-power band: a resonance the
+/// data does not have.
+pub(super) fn invents_resonance(terms: &[ModalTerm], data: &Receptance, bounds: PoleBounds) -> bool {
+    let feasible = Feasible::new(
+        &PoleBounds {
+            cap_dissipation: true,
+            ..bounds
+        },
+        data,
+    );
+    let mut x = DVector::zeros(3 * terms.len());
+    for (k, t) in terms.iter().enumerate() {
+        x[3 * k] = t.residue.max(f64::MIN_POSITIVE).ln();
+        x[3 * k + 1] = (TWO_PI * t.natural_frequency).ln();
+        x[3 * k + 2] = t.damping_ratio.ln();
+    }
+    (0..terms.len()).any(|k| feasible.dissipation_excess(&x, k) > DISSIPATION_TOLERANCE)
+}
+
+/// Excess (neper) of the dissipation cap above which a result counts as inventing a
+/// resonance: a projected term meets the cap to round-off, not exactly.
+const DISSIPATION_TOLERANCE: f64 = 1e-9;
 
 /// How hard to refine.
 #[derive(Debug, Clone, Copy)]
@@ -134,7 +218,8 @@ pub(super) fn weighted_max_log_error(terms: &[ModalTerm], data: &Receptance, c: 
 /// `max_order` in all, new terms are inserted where the fit falls short by more than the
 /// target (a lightly damped oscillator at each such local deficit: the narrow peaks of the
 /// periodic track that the fixed candidates missed). Returns the iterate of the smallest
-/// [`weighted_max_log_error`] seen (the input if none is better).
+/// [`weighted_max_log_error`] seen (the input projected into the feasible set if none is
+/// better).
 pub(super) fn refine(
     terms: &[ModalTerm],
     data: &Receptance,
@@ -144,11 +229,13 @@ pub(super) fn refine(
     target: f64,
     max_order: usize,
 ) -> Vec<ModalTerm> {
-    let feasible = Feasible::new(&bounds);
+    let feasible = Feasible::new(&bounds, data);
     let mut x = parameters(terms, &feasible);
     let omega: Vec<f64> = data.frequencies.iter().map(|f| TWO_PI * f).collect();
-    let mut best = terms.to_vec();
-    let mut best_error = weighted_max_log_error(terms, data, c);
+    // The start projected into the feasible set: the result keeps the caps even when no
+    // pass improves on the start.
+    let mut best = terms_of(&x);
+    let mut best_error = weighted_max_log_error(&best, data, c);
     let mut s: Vec<f64> = c.to_vec();
     let mut stalled = 0;
     for _ in 0..effort.passes.max(1) {
@@ -474,6 +561,7 @@ mod tests {
             damping_ratio: [1e-3, 2.0],
             peak_mobility: [1.0, 1.0],
             band_top_hz: 10_000.0,
+            cap_dissipation: true,
         };
         let effort = RefineEffort {
             passes: 3,
