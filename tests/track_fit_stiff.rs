@@ -55,8 +55,8 @@ fn worst_invented_dissipation(model: &PassiveModel, data: &Receptance) -> (f64, 
 
 /// A hysteretic rail seat of 5e10 N/m (loss factor 0.02) with the default settings: no
 /// term inside the band has a peak `−Im H` above 2.0 (plus 1e-6 for round-off) times the
-/// data's (the fit's own cap; without it 37 terms exceed it, up to 48 times, ζ down to 1e-3
-/// at 16-19 kHz). The compliance cannot be fitted within 1 dB with every pole below 1.25
+/// data's (the fit's own cap; without it 37 terms exceed it, up to 48 times, 14 of them of
+/// ζ = 1e-3 at 16-19 kHz). The compliance cannot be fitted within 1 dB with every pole below 1.25
 /// times the band top (a flat compliance up to the top needs a pole far above it; terms
 /// near the top rise towards their resonance), so only passivity and an error no worse
 /// than the uncapped fit's 3.07 dB are asserted here.
@@ -86,7 +86,7 @@ fn stiff_support_gets_no_invented_resonance() {
 /// from 100 Hz, with no invented resonance, and every term above the band top keeps the
 /// peak-mobility cap (twice the data's largest mobility over its top octave; without the
 /// projection of the fixed-pole start, kept when no relocation improves on it, a term at
-/// 80 kHz with ζ = 0.003 reached 645 times the data's mobility).
+/// 33 kHz with ζ = 0.003 reached 45 times the data's mobility).
 #[test]
 fn stiff_support_is_fitted_with_poles_far_above_the_band() {
     let stiffness = 5e10;
