@@ -39,9 +39,7 @@ fn worst_invented_dissipation(model: &PassiveModel, data: &Receptance) -> (f64, 
         }
         let above = f.partition_point(|&x| x < fk).clamp(1, f.len() - 1);
         let largest = (0..f.len())
-            .filter(|&j| {
-                (f[j] / fk).ln().abs() <= t.damping_ratio || j + 1 == above || j == above
-            })
+            .filter(|&j| (f[j] / fk).ln().abs() <= t.damping_ratio || j + 1 == above || j == above)
             .map(|j| -data.values[j].im)
             .fold(0.0, f64::max);
         let wk = TAU * fk;

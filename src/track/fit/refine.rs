@@ -132,10 +132,11 @@ impl Feasible {
     }
 
     /// `ln(r_k / (2 ζ_k ω_k²)) − ln(c G)` for a term inside the data's band (positive above
-    /// the cap; −∞ without the cap), where G is the data's largest `−Im H` over the points within the term's
+    /// the cap), where G is the data's largest `−Im H` over the points within the term's
     /// half-power band `|ln(ω/ω_k)| <= ζ_k` and the two points either side of ω_k (the grid
-    /// may be coarser than a narrow band); −∞ for a term outside the band. A band where the
-    /// data dissipates nothing admits no term (G floored at the smallest positive number).
+    /// may be coarser than a narrow band); −∞ for a term outside the band or without the
+    /// cap. A band where the data dissipates nothing admits no term (G floored at the
+    /// smallest positive number).
     fn dissipation_excess(&self, x: &DVector<f64>, k: usize) -> f64 {
         let (ln_w, zeta) = (x[3 * k + 1], x[3 * k + 2].exp());
         let n = self.dissipation.len();
@@ -169,7 +170,11 @@ impl Feasible {
 /// True when a term of `terms` inside the band of `data` has a peak `−Im H` above
 /// [`DISSIPATION_FACTOR`] times the data's largest over its half-power band: a resonance the
 /// data does not have.
-pub(super) fn invents_resonance(terms: &[ModalTerm], data: &Receptance, bounds: PoleBounds) -> bool {
+pub(super) fn invents_resonance(
+    terms: &[ModalTerm],
+    data: &Receptance,
+    bounds: PoleBounds,
+) -> bool {
     let feasible = Feasible::new(
         &PoleBounds {
             cap_dissipation: true,
