@@ -40,9 +40,10 @@
 //!    the top with lightly damped terms just below it. Such data is fitted within 1 dB only
 //!    with a larger `highest_pole_multiple` (4: within 0.9 dB).
 //!
-//! For the case study (UIC60 on 0.6 m sleepers, 50 Hz-20 kHz) this gives at most 0.8 dB
-//! error from 100 Hz to 20 kHz in both directions with 58 terms each, where the fixed-pole
-//! fit alone stays 3-4 dB off at the narrow periodic-support peaks and antiresonances.
+//! For the case study (UIC60 on 0.6 m sleepers above a sleeper, 50 Hz-20 kHz) this gives
+//! at most 0.81 dB error from 100 Hz to 20 kHz vertically (60 terms) and 1.05 dB laterally
+//! (57 terms; 0.91 dB below 10 kHz), where the fixed-pole fit alone stays 3-4 dB off at the
+//! narrow periodic-support peaks and antiresonances.
 
 use nalgebra::Complex;
 use serde::Serialize;
