@@ -35,8 +35,15 @@ fn run_writes_the_report_and_report_rebuilds_it() {
         .arg("run")
         .arg(&problem)
         .args(["--quiet", "--budget", "12", "--no-sweeps"])
-        // One factor keeps the sensitivity study cheap: 3 x (1 + designs) evaluations.
-        .args(["--sensitivity-factors", "mu_static", "--out"])
+        // One factor keeps the sensitivity study cheap: 3 x (1 + designs) evaluations. The
+        // quench margins (tests/run_reliability.rs runs them) are left out: here they would
+        // be 40 % of the run.
+        .args([
+            "--sensitivity-factors",
+            "mu_static",
+            "--no-margins",
+            "--out",
+        ])
         .arg(&out)
         .status()
         .expect("run");
@@ -61,6 +68,14 @@ fn run_writes_the_report_and_report_rebuilds_it() {
             .expect("json");
     assert_eq!(run["problem_sha256"].as_str().map(str::len), Some(64));
     assert!(run["tool_version"].is_string() && run["seed"].is_u64());
+    // Every phase that ran records its wall time; the margins were not asked for.
+    for phase in run["phases"].as_array().expect("phases") {
+        let ran = phase["state"] == "done" && phase["phase"] != "report";
+        assert_eq!(phase["wall_time_s"].is_f64(), ran, "{phase}");
+        if phase["phase"] == "margins" {
+            assert_eq!(phase["state"], "not_requested");
+        }
+    }
 
     let html = std::fs::read_to_string(out.join("report.html")).expect("html");
     for forbidden in ["src=\"http", "<link", "<img", "<script", "url("] {

@@ -124,6 +124,7 @@ pub fn run(args: &Args, quiet: bool, verbose: u8) -> Result<(), CliError> {
         budget: args.budget,
         sweeps: !args.no_sweeps,
         sensitivity,
+        margins: !args.sensitivity.no_margins,
         checkpoint: Some(optimise::CheckpointOptions {
             directory: checkpoint_dir.clone(),
             problem_hash: loaded.hash.clone(),

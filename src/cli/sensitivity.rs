@@ -173,6 +173,10 @@ pub struct RunArgs {
     /// Skip the one-at-a-time sensitivity study of the recommended designs.
     #[arg(long)]
     pub no_sensitivity: bool,
+    /// Skip the quench margins along the wheel's frequency shift and the speed (the run's
+    /// costliest phase after the search and the sweeps).
+    #[arg(long)]
+    pub no_margins: bool,
     /// Factors of the sensitivity study, comma-separated keys (default: all; see
     /// `dither-opt sensitivity --help`). Checked when the command line is read, before any
     /// work.

@@ -56,7 +56,7 @@ pub enum PhaseState {
     Partial,
     /// Not run, or cut short and its partial results dropped, because of an interrupt.
     Skipped,
-    /// Not asked for (`--no-sweeps`, `--no-sensitivity`).
+    /// Not asked for (`--no-sweeps`, `--no-sensitivity`, `--no-margins`).
     NotRequested,
 }
 

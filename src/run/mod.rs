@@ -44,6 +44,8 @@ pub struct RunSettings {
     /// The sensitivity study of the recommended designs, and with it the quench margins;
     /// `None`: neither.
     pub sensitivity: Option<crate::sensitivity::Settings>,
+    /// Whether the quench margins run (with the sensitivity study only).
+    pub margins: bool,
     /// The search's checkpoint (resumed from where one of the same problem is found).
     pub checkpoint: Option<CheckpointOptions>,
 }
@@ -343,7 +345,9 @@ pub fn run(
                     Err(e) => return Err(RunError::Sensitivity(e)),
                 }
             }
-            if phases.begin(&*observer, Phase::Margins, "") {
+            if !settings.margins {
+                phases.not_requested(Phase::Margins);
+            } else if phases.begin(&*observer, Phase::Margins, "") {
                 let designs = margin_designs(&data, &studied, &result);
                 match studies::quench_margins(&model, &designs, &*observer, &interrupt) {
                     Ok(m) => {

@@ -182,6 +182,8 @@ fn run_options(run: &RunSettings) -> Vec<String> {
     }
     if !run.sensitivity {
         args.push("--no-sensitivity".to_string());
+    } else if !run.margins {
+        args.push("--no-margins".to_string());
     }
     args
 }

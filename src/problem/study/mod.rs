@@ -85,6 +85,9 @@ pub struct RunSettings {
     /// The sensitivity study and the quench margins (`run --no-sensitivity` when false).
     #[serde(default = "yes")]
     pub sensitivity: bool,
+    /// The quench margins, with the sensitivity study (`run --no-margins` when false).
+    #[serde(default = "yes")]
+    pub margins: bool,
 }
 
 impl Default for RunSettings {
@@ -93,6 +96,7 @@ impl Default for RunSettings {
             budget: None,
             sweeps: true,
             sensitivity: true,
+            margins: true,
         }
     }
 }
