@@ -287,7 +287,8 @@ fn assemble(loaded: &LoadedProblem, c: Components) -> Model {
     let (wheel, track, contact, radiator, far_field, listener, actuators, settings, metrics, f) = c;
     // The entry is the build of `loaded`; should a data file have become unreadable since,
     // its components are simply not reused.
-    let keys = super::BuildKeys::of(loaded, settings.sample_rate).unwrap_or_default();
+    let catalogue: Vec<_> = actuators.iter().map(|a| a.actuator.clone()).collect();
+    let keys = super::BuildKeys::of(loaded, settings.sample_rate, &catalogue).unwrap_or_default();
     Model {
         loaded: loaded.clone(),
         wheel,

@@ -178,7 +178,8 @@ impl Model {
         let files = loaded.data_files()?;
         let (modal_text, imported) = (files.modal_text, files.receptance);
         let settings = sim_settings(loaded);
-        let keys = BuildKeys::of(loaded, settings.sample_rate)?;
+        let catalogue = crate::actuator::build_catalogue(&p.actuators)?;
+        let keys = BuildKeys::of(loaded, settings.sample_rate, &catalogue)?;
         // The component of `base` built from the same inputs, if any.
         let reusable = |key: fn(&BuildKeys) -> Option<reuse::BuildKey>| {
             base.filter(|b| reuse::same(key(&keys), key(&b.keys)))
@@ -221,10 +222,7 @@ impl Model {
         let (radiator, far_field, listener) = (radiator?, far_field?, listener?);
         let mut actuators = Vec::new();
         let mut patched = PatchedBodies::default();
-        for (actuator, key) in crate::actuator::build_catalogue(&p.actuators)?
-            .into_iter()
-            .zip(&keys.actuators)
-        {
+        for (actuator, key) in catalogue.into_iter().zip(&keys.actuators) {
             let same = base.and_then(|b| {
                 b.keys
                     .actuators

@@ -38,8 +38,13 @@ pub struct BuildKeys {
 }
 
 impl BuildKeys {
-    /// The keys of the components `loaded` builds with `sample_rate_hz`.
-    pub fn of(loaded: &LoadedProblem, sample_rate_hz: f64) -> Result<Self, ModelError> {
+    /// The keys of the components `loaded` builds with `sample_rate_hz`, its catalogue
+    /// `catalogue` (the entries of `[actuators]`, built).
+    pub fn of(
+        loaded: &LoadedProblem,
+        sample_rate_hz: f64,
+        catalogue: &[Actuator],
+    ) -> Result<Self, ModelError> {
         let p = &loaded.problem;
         let modal = data_file(loaded, p.wheel.modal_file.as_deref(), "wheel.modal_file")?;
         let receptance = data_file(
@@ -59,7 +64,6 @@ impl BuildKeys {
                 &(wheel, &p.radiation, &p.listener.wheel_radiation),
             )
         });
-        let catalogue = crate::actuator::build_catalogue(&p.actuators)?;
         let actuators = catalogue
             .iter()
             .map(|actuator| {

@@ -41,6 +41,14 @@ pub fn family(fractions: [f64; 3]) -> ModeFamily {
     }
 }
 
+/// Sets each mode's nodal-circle index m ([`nodal_circles`] of its (n, family)).
+pub fn number_nodal_circles(modes: &mut [super::FeMode]) {
+    let keys: Vec<_> = modes.iter().map(|m| (m.n, m.family)).collect();
+    for (mode, m) in modes.iter_mut().zip(nodal_circles(&keys)) {
+        mode.m = m;
+    }
+}
+
 /// Nodal-circle index m of each mode: 0, 1, 2, ... in ascending frequency within each
 /// (n, family) group. `keys[i] = (n, family)`, modes given in ascending frequency per n.
 pub fn nodal_circles(keys: &[(u32, ModeFamily)]) -> Vec<u32> {

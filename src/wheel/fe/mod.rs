@@ -130,10 +130,7 @@ impl FeWheel {
                 shape,
             });
         }
-        let keys: Vec<_> = modes.iter().map(|m| (m.n, m.family)).collect();
-        for (mode, m) in modes.iter_mut().zip(classify::nodal_circles(&keys)) {
-            mode.m = m;
-        }
+        classify::number_nodal_circles(&mut modes);
         Ok(modes)
     }
 

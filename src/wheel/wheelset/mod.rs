@@ -210,10 +210,7 @@ pub fn wheelset_modes(
             shape,
         });
     }
-    let keys: Vec<_> = modes.iter().map(|m| (m.n, m.family)).collect();
-    for (mode, m) in modes.iter_mut().zip(classify::nodal_circles(&keys)) {
-        mode.m = m;
-    }
+    classify::number_nodal_circles(&mut modes);
     Ok(modes)
 }
 
