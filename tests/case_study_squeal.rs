@@ -3,7 +3,7 @@
 //! (its fastest-growing eigenvalue is (2,0), at the frequency the time domain gives).
 //!
 //! References: paper Sec 6 and Figs 13-14 (the model's main peak in (2,0) at 365 Hz) and
-//! Sec 5 (the squeal measured at 350 Hz). The 5 % is the tolerance; the 1 % between
+//! Sec 5 (the squeal measured at 350 Hz). The 5 % is the product's acceptance tolerance for the squeal frequency (the paper's own model is 4 % from its measurement, 365 against 350 Hz); the 1 % between
 //! eigenvalue and time domain allows for the amplitude dependence of a limit cycle (the
 //! eigenvalue is the small-amplitude frequency, the FFT peak the limit cycle's).
 

@@ -1,6 +1,6 @@
 //! Time-step convergence on the case study (halving the time step changes the peak
 //! SPL by less than 0.5 dB and the squeal frequency by less than 0.5 %). The tolerances are
-//! the issue's; the integrator is exact per block, so what converges here is the linear
+//! the product's acceptance figures; the integrator is exact per block, so what converges here is the linear
 //! interpolation of the contact forces over a step and the radiation's fractional delays.
 
 use dither_opt::model::DesignPoint;

@@ -71,7 +71,7 @@ fn squeals_exactly_below(model: &OneModeWheel, threshold: f64, memory: Option<f6
 }
 
 /// The envelope's growth rate in the time domain equals the real part of the unstable
-/// eigenvalue (to within 5 %, the tolerance; the exact discretisation leaves only
+/// eigenvalue (to within 5 %, the product's acceptance tolerance; the exact discretisation leaves only
 /// the force interpolation error, O((omega h)^2) ~ 1e-4 here).
 #[test]
 fn growth_rate_matches_unstable_eigenvalue() {
@@ -286,7 +286,7 @@ fn memory_squeals_exactly_below_the_routh_hurwitz_threshold() {
 }
 
 /// With memory, the time-domain growth rate still equals the unstable eigenvalue's real
-/// part (5 %, the tolerance), and a memory far shorter than the period gives back
+/// part (5 %, the product's acceptance tolerance), and a memory far shorter than the period gives back
 /// the instantaneous law's eigenvalue.
 #[test]
 fn memory_growth_rate_matches_eigenvalue_and_vanishing_memory_is_instantaneous() {

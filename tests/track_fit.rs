@@ -41,8 +41,9 @@ fn max_phase_deg(model: &PassiveModel, target: &Receptance, low: f64, high: f64)
 
 /// The case-study fit (50 Hz - 20 kHz, the FE receptance of UIC60 on discrete
 /// supports) is passive, within 1 dB of the FE receptance from 100 Hz to the band top in
-/// both directions, with its order reported (at most `max_order`, 60). The FE receptance is
-/// the reference: the fit is a reduction of it, and 1 dB is the criterion. Every
+/// both directions, with its order reported (at most `max_order`, 80). The FE receptance is
+/// the reference: the fit is a reduction of it, and 1 dB is the fit's accuracy target
+/// (`FIT_ACCURACY_DB`). Every
 /// term must also keep the construction's guarantees: ζ_k at or above the damping floor,
 /// no natural frequency above `highest_pole_multiple` times the band top.
 #[test]

@@ -58,7 +58,7 @@ pub mod stack_rod;
 pub use drive::{Drive, DriveSignal, RandomDither};
 pub use limits::{Constraint, LimitInputs, LimitReport, LinearConstraint};
 pub use patch::{AddedMass, Patch, PatchSet};
-pub use rotation::{PatchRotation, PatchedWheel, RotationStepper};
+pub use rotation::{OrderSums, PatchRotation, PatchedWheel, RotationStepper};
 pub use row::{RowDrive, RowPosition, StackRow};
 pub use stack::StackSet;
 

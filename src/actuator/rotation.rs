@@ -175,24 +175,34 @@ impl PatchRotation {
             mode: Vec::with_capacity(n),
             cos: Vec::with_capacity(n),
             sin: Vec::with_capacity(n),
-            rate: Vec::with_capacity(n),
-            phasor_cos: vec![1.0; n],
-            phasor_sin: vec![0.0; n],
-            step_cos: Vec::with_capacity(n),
-            step_sin: Vec::with_capacity(n),
+            order: Vec::with_capacity(n),
+            rate: Vec::new(),
+            phasor_cos: Vec::new(),
+            phasor_sin: Vec::new(),
+            step_cos: Vec::new(),
+            step_sin: Vec::new(),
             gains: vec![0.0; n],
             time_step,
             steps: 0,
         };
         for i in &self.inputs {
             let rate = f64::from(i.nodal_diameters) * self.angular_speed;
-            let (s, c) = (rate * time_step).sin_cos();
+            let order = match stepper.rate.iter().position(|&r| r == rate) {
+                Some(order) => order,
+                None => {
+                    let (s, c) = (rate * time_step).sin_cos();
+                    stepper.rate.push(rate);
+                    stepper.phasor_cos.push(1.0);
+                    stepper.phasor_sin.push(0.0);
+                    stepper.step_cos.push(c);
+                    stepper.step_sin.push(s);
+                    stepper.rate.len() - 1
+                }
+            };
             stepper.mode.push(i.mode);
             stepper.cos.push(i.cos);
             stepper.sin.push(i.sin);
-            stepper.rate.push(rate);
-            stepper.step_cos.push(c);
-            stepper.step_sin.push(s);
+            stepper.order.push(order);
         }
         stepper.update_gains();
         stepper
@@ -201,11 +211,10 @@ impl PatchRotation {
 
 /// Steps the rotating inputs along the integrator's time grid without allocating.
 ///
-/// Each entry carries its own phasor e^{i n Omega t} (structure of arrays, so that a step is
-/// one element-wise pass the compiler vectorises). Entries of the same order n start from
-/// the same (1, 0), advance by the same e^{i n Omega h} with the same operations and are
-/// reset from the same `sin_cos(n Omega t)`, so their phasors are bit for bit the one
-/// phasor per order of the closed form's recurrence.
+/// One phasor e^{i n Omega t} per order n the set drives advances by a complex
+/// multiplication per step and is reset from `sin_cos(n Omega t)` every [`RESYNC_STEPS`]
+/// steps (the closed form's recurrence); each entry's input is its two constants times its
+/// order's phasor.
 #[derive(Debug, Clone)]
 pub struct RotationStepper {
     /// Wheel mode of each entry.
@@ -213,12 +222,14 @@ pub struct RotationStepper {
     /// Input per volt on cos(n Omega t) and on sin(n Omega t) of each entry.
     cos: Vec<f64>,
     sin: Vec<f64>,
-    /// n Omega of each entry, rad/s.
+    /// Index of each entry's order into the per-order vectors below.
+    order: Vec<usize>,
+    /// n Omega of each order, rad/s.
     rate: Vec<f64>,
-    /// e^{i n Omega t} of each entry at the current step: cos and sin parts.
+    /// e^{i n Omega t} of each order at the current step: cos and sin parts.
     phasor_cos: Vec<f64>,
     phasor_sin: Vec<f64>,
-    /// e^{i n Omega h} of each entry.
+    /// e^{i n Omega h} of each order.
     step_cos: Vec<f64>,
     step_sin: Vec<f64>,
     /// Input per volt of each entry at the current step.
@@ -230,10 +241,11 @@ pub struct RotationStepper {
 impl RotationStepper {
     fn update_gains(&mut self) {
         let n = self.gains.len();
-        let (cos, sin) = (&self.cos[..n], &self.sin[..n]);
-        let (pc, ps) = (&self.phasor_cos[..n], &self.phasor_sin[..n]);
+        let (cos, sin, order) = (&self.cos[..n], &self.sin[..n], &self.order[..n]);
+        let (pc, ps) = (&self.phasor_cos, &self.phasor_sin);
         for (i, g) in self.gains.iter_mut().enumerate() {
-            *g = cos[i] * pc[i] + sin[i] * ps[i];
+            let o = order[i];
+            *g = cos[i] * pc[o] + sin[i] * ps[o];
         }
     }
 
@@ -256,24 +268,63 @@ impl RotationStepper {
     #[inline]
     pub fn step(&mut self) {
         self.steps += 1;
-        let n = self.gains.len();
         if self.steps.is_multiple_of(RESYNC_STEPS) {
             let t = self.steps as f64 * self.time_step;
-            for i in 0..n {
-                let (s, c) = (self.rate[i] * t).sin_cos();
-                self.phasor_cos[i] = c;
-                self.phasor_sin[i] = s;
+            for (o, &rate) in self.rate.iter().enumerate() {
+                let (s, c) = (rate * t).sin_cos();
+                self.phasor_cos[o] = c;
+                self.phasor_sin[o] = s;
             }
         } else {
-            let (cr, sr) = (&self.step_cos[..n], &self.step_sin[..n]);
-            let (pc, ps) = (&mut self.phasor_cos[..n], &mut self.phasor_sin[..n]);
-            for i in 0..n {
-                let (c, s) = (pc[i], ps[i]);
-                pc[i] = c * cr[i] - s * sr[i];
-                ps[i] = s * cr[i] + c * sr[i];
+            let (cr, sr) = (&self.step_cos, &self.step_sin);
+            let (pc, ps) = (&mut self.phasor_cos, &mut self.phasor_sin);
+            for o in 0..cr.len() {
+                let (c, s) = (pc[o], ps[o]);
+                pc[o] = c * cr[o] - s * sr[o];
+                ps[o] = s * cr[o] + c * sr[o];
             }
         }
         self.update_gains();
+    }
+
+    /// The sums `sum_e w_e g_e(t)` over `entries` of three weights each (`weights[i]` for
+    /// entry `entries[i]`), prepared to be taken order by order ([`OrderSums`]).
+    pub fn order_sums(&self, entries: &[usize], weights: &[[f64; 3]]) -> OrderSums {
+        let mut orders: Vec<OrderSum> = Vec::new();
+        for (&e, w) in entries.iter().zip(weights) {
+            let order = self.order[e];
+            let at = match orders.iter().position(|o| o.order == order) {
+                Some(at) => at,
+                None => {
+                    orders.push(OrderSum {
+                        order,
+                        cos: [0.0; 3],
+                        sin: [0.0; 3],
+                    });
+                    orders.len() - 1
+                }
+            };
+            let o = &mut orders[at];
+            for c in 0..3 {
+                o.cos[c] += w[c] * self.cos[e];
+                o.sin[c] += w[c] * self.sin[e];
+            }
+        }
+        OrderSums { orders }
+    }
+
+    /// `base` plus the weighted sums of the inputs at the current step (see
+    /// [`RotationStepper::order_sums`]).
+    #[inline]
+    pub fn weighted_sums(&self, sums: &OrderSums, base: [f64; 3]) -> [f64; 3] {
+        let [mut a, mut b, mut c] = base;
+        for o in &sums.orders {
+            let (pc, ps) = (self.phasor_cos[o.order], self.phasor_sin[o.order]);
+            a += o.cos[0] * pc + o.sin[0] * ps;
+            b += o.cos[1] * pc + o.sin[1] * ps;
+            c += o.cos[2] * pc + o.sin[2] * ps;
+        }
+        [a, b, c]
     }
 
     /// The wheel mode of each entry, in entry order.
@@ -294,6 +345,39 @@ impl RotationStepper {
     /// Time of the current step, s.
     pub fn time(&self) -> f64 {
         self.steps as f64 * self.time_step
+    }
+}
+
+/// Weighted sums of the rotating inputs, gathered by order n.
+///
+/// A sum `sum_e w_e g_e(t)` over entries whose inputs are
+/// `g_e = c_e cos(n_e Omega t) + s_e sin(n_e Omega t)` is
+/// `sum_n C_n cos(n Omega t) + S_n sin(n Omega t)` with `C_n = sum_{e in n} w_e c_e`,
+/// `S_n = sum_{e in n} w_e s_e` computed once: a few terms per step (one per order the set
+/// drives) instead of one per driven mode.
+#[derive(Debug, Clone)]
+pub struct OrderSums {
+    orders: Vec<OrderSum>,
+}
+
+#[derive(Debug, Clone)]
+struct OrderSum {
+    /// Index of the order in the stepper.
+    order: usize,
+    /// C_n and S_n of each of the three weights.
+    cos: [f64; 3],
+    sin: [f64; 3],
+}
+
+impl OrderSums {
+    /// Number of orders.
+    pub fn len(&self) -> usize {
+        self.orders.len()
+    }
+
+    /// Whether no entry was summed.
+    pub fn is_empty(&self) -> bool {
+        self.orders.is_empty()
     }
 }
 

@@ -577,6 +577,9 @@ pub enum WarningKind {
     NoGain,
     /// Input data that contradict each other (a datasheet figure the device cannot reach).
     InputData,
+    /// A component of the model misses its own accuracy target (a track fit further off its
+    /// receptance than the fit aims at).
+    Accuracy,
     /// The run was cut short: the report holds the completed phases only.
     Interrupted,
     /// A choice of the model stated for the reader (modes left out, ...).
@@ -617,7 +620,8 @@ impl WarningKind {
             | WarningKind::Flip
             | WarningKind::Extrapolated
             | WarningKind::NoGain
-            | WarningKind::InputData => Severity::Caution,
+            | WarningKind::InputData
+            | WarningKind::Accuracy => Severity::Caution,
             WarningKind::Calibrated | WarningKind::Other => Severity::Note,
         }
     }
@@ -632,6 +636,7 @@ impl WarningKind {
             WarningKind::Flip => "recommendation flips",
             WarningKind::NoGain => "no gain",
             WarningKind::InputData => "input data",
+            WarningKind::Accuracy => "accuracy",
             WarningKind::Interrupted => "run cut short",
             WarningKind::Other => "model",
         }

@@ -443,6 +443,54 @@ fn margin_designs(
     designs
 }
 
+/// One warning per track fit further off its receptance than
+/// [`crate::track::FIT_ACCURACY_DB`] above 100 Hz: the rail's motion at the contact, and so
+/// the squeal's and the rail dither's levels, are uncertain by as much at those frequencies.
+fn track_fit_warnings(track: &crate::track::TrackModel) -> Vec<Warning> {
+    let target = crate::track::FIT_ACCURACY_DB;
+    let mut out = Vec::new();
+    for (direction, r) in [
+        ("vertical", &track.report.vertical),
+        ("lateral", &track.report.lateral),
+    ] {
+        if r.max_error_db_above_100_hz > target {
+            let worst = r
+                .decades
+                .iter()
+                .max_by(|a, b| a.max_error_db.total_cmp(&b.max_error_db));
+            let place = worst.map_or(String::new(), |d| {
+                format!(
+                    ", at {:.0}-{:.0} Hz (RMS there {:.2} dB)",
+                    d.low_hz, d.high_hz, d.rms_error_db
+                )
+            });
+            out.push(Warning {
+                kind: WarningKind::Accuracy,
+                message: format!(
+                    "track: the {direction} receptance's fit ({} terms) is up to {:.2} dB off \
+                     the receptance above 100 Hz{place}, against the fit's {target} dB target: \
+                     the rail's motion at the contact is uncertain by as much there",
+                    r.order, r.max_error_db_above_100_hz
+                ),
+            });
+        }
+    }
+    if let Some(c) = &track.coupled {
+        let worst = c.report.max_error_db[0].max(c.report.max_error_db[1]);
+        if worst > target {
+            out.push(Warning {
+                kind: WarningKind::Accuracy,
+                message: format!(
+                    "track: the coupled vertical-lateral fit is up to {worst:.2} dB off the \
+                     receptance matrix's diagonal in the emphasis band, against the fit's \
+                     {target} dB target"
+                ),
+            });
+        }
+    }
+    out
+}
+
 /// The model's own warnings: the wheel's, the contact's, and the stacks whose data
 /// contradict each other (located at their catalogue entry).
 fn model_warnings(model: &Model, loaded: &LoadedProblem) -> Vec<Warning> {
@@ -453,6 +501,7 @@ fn model_warnings(model: &Model, loaded: &LoadedProblem) -> Vec<Warning> {
             message: format!("wheel: {w}"),
         });
     }
+    out.extend(track_fit_warnings(&model.track));
     for w in &model.contact.warnings {
         out.push(Warning {
             kind: WarningKind::Extrapolated,

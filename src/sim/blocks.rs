@@ -172,34 +172,8 @@ impl Body {
         ])
     }
 
-    /// Sets the dither inputs of rotating patches: block `blocks[i]` takes `gains[i]`
-    /// (every index a block, as [`Body::dither_factors`] checked), and returns the three
-    /// dither sensitivities, `fixed` plus `factors[i] * gains[i]` added in list order (what
-    /// [`Body::set_dither`] per block and the caller's sums give, in one pass).
-    pub fn set_rotating_dither(
-        &mut self,
-        blocks: &[usize],
-        factors: &[[f64; 3]],
-        gains: &[f64],
-        fixed: [f64; 3],
-    ) -> [f64; 3] {
-        let dither = &mut self.k.dither[..self.len];
-        // Three scalars (kept in registers) rather than an array the compiler spills.
-        let [mut vel_lat, mut disp_vert, mut disp_lat] = fixed;
-        let mut any = false;
-        for ((&j, f), &g) in blocks.iter().zip(factors).zip(gains) {
-            dither[j] = g;
-            any |= g != 0.0;
-            vel_lat += f[0] * g;
-            disp_vert += f[1] * g;
-            disp_lat += f[2] * g;
-        }
-        self.dithered |= any;
-        [vel_lat, disp_vert, disp_lat]
-    }
-
-    /// Sets block `blocks[i]`'s dither input to `gains[i]` (every index a block), without
-    /// the sensitivities: what [`Body::set_rotating_dither`] does to the blocks.
+    /// Sets block `blocks[i]`'s dither input to `gains[i]` (every index a block, as
+    /// [`Body::dither_factors`] checks); the body's `sensitivities` are not updated.
     pub fn set_dither_inputs(&mut self, blocks: &[usize], gains: &[f64]) {
         let dither = &mut self.k.dither[..self.len];
         let mut any = false;

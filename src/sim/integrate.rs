@@ -29,18 +29,18 @@ use super::replay::{Rotating, WindowReplay};
 use super::settings::SimSettings;
 use super::steady::{is_steady, CHUNK};
 use super::system::CoupledSystem;
-use crate::actuator::{PatchRotation, RotationStepper};
+use crate::actuator::{OrderSums, PatchRotation, RotationStepper};
 use crate::contact::{FrictionLaw, FrictionMemory};
 
 /// The rotating patch inputs as the wheel's blocks take them: the stepper's entries that
-/// are blocks of the wheel, each with its block and dither sensitivity factors (constant
-/// over the run, so computed once).
+/// are blocks of the wheel, their blocks, and the dither sensitivities' sums over them by
+/// order (their factors are constant over the run, so the sums are prepared once).
 struct RotatingInputs {
     stepper: RotationStepper,
-    /// Entry indices into the stepper's gains, their blocks and factors.
+    /// Entry indices into the stepper's gains and their blocks.
     entries: Vec<usize>,
     blocks: Vec<usize>,
-    factors: Vec<[f64; 3]>,
+    sensitivities: OrderSums,
     /// Gains of the listed entries (contiguous, in list order).
     gains: Vec<f64>,
 }
@@ -57,12 +57,13 @@ impl RotatingInputs {
                 factors.push(f);
             }
         }
+        let sensitivities = stepper.order_sums(&entries, &factors);
         let gains = vec![0.0; entries.len()];
         Self {
             stepper,
             entries,
             blocks,
-            factors,
+            sensitivities,
             gains,
         }
     }
@@ -82,8 +83,8 @@ fn rotate_patches(
     for (g, &e) in r.gains.iter_mut().zip(&r.entries) {
         *g = all[e];
     }
-    let [vel_lat, disp_vert, disp_lat] =
-        wheel.set_rotating_dither(&r.blocks, &r.factors, &r.gains, fixed);
+    wheel.set_dither_inputs(&r.blocks, &r.gains);
+    let [vel_lat, disp_vert, disp_lat] = r.stepper.weighted_sums(&r.sensitivities, fixed);
     s.vel_lat_dither = vel_lat;
     s.disp_vert_dither = disp_vert;
     s.disp_lat_dither = disp_lat;

@@ -49,6 +49,7 @@ pub type PointMatrices = Vec<Vec<Complex<f64>>>;
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MeshSettings {
     /// Least number of elements per shortest free wavelength at the top frequency.
+    /// Default 40 ([`crate::problem::track::TrackFeSettings::elements_per_wavelength`]).
     pub elements_per_wavelength: f64,
     /// Bays either side of the contact kept explicitly (their key nodes are output).
     pub near_bays: usize,
@@ -59,7 +60,7 @@ pub struct MeshSettings {
 impl Default for MeshSettings {
     fn default() -> Self {
         Self {
-            elements_per_wavelength: 20.0,
+            elements_per_wavelength: 40.0,
             near_bays: 20,
             doublings: 8,
         }

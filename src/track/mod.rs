@@ -26,7 +26,7 @@ pub use beam::{ContactPosition, Direction, FeResponse, MeshSettings, RailFe};
 pub use cross::ReceptanceMatrix;
 pub use fit::{
     fit_passive, fit_passive_matrix, DecadeError, DirectionFitReport, FitError, FitSettings,
-    MatrixFitReport, MatrixModel, MatrixTerm, ModalTerm, PassiveModel,
+    MatrixFitReport, MatrixModel, MatrixTerm, ModalTerm, PassiveModel, FIT_ACCURACY_DB,
 };
 pub use receptance::{decay_rate, log_grid, Receptance};
 pub use section::{RailMaterial, RailSection};

@@ -40,8 +40,11 @@ pub struct FitSettings {
     #[serde(default = "default_outside")]
     pub outside_weight: f64,
     /// Most modal terms kept per direction (the simulation cost is linear in it), count.
-    /// Default 60. With relocation the fixed-pole start keeps two thirds of it and the
-    /// relocation inserts the rest where the fit falls short.
+    /// Default 80. With relocation the fixed-pole start keeps two thirds of it and the
+    /// relocation inserts the rest where the fit falls short. The rail FE at 40 elements per
+    /// wavelength resolves the periodic-support features sharply enough that 60 terms leave
+    /// the case study's lateral fit at 1.01 dB above a sleeper and 2.09 dB at mid-span (10-20
+    /// kHz); 80 bring both directions within 0.94 dB (the case study uses 71 and 72).
     #[serde(default = "default_max_order")]
     pub max_order: usize,
     /// Pole-relocation passes, count: each a Levenberg-Marquardt refinement of all
@@ -96,7 +99,7 @@ fn default_outside() -> f64 {
     0.3
 }
 fn default_max_order() -> usize {
-    60
+    80
 }
 
 impl Default for FitSettings {

@@ -102,7 +102,10 @@ pub struct TrackFeSettings {
     #[serde(default = "default_points")]
     pub frequency_points: usize,
     /// Least number of elements per shortest free wavelength at the top frequency.
-    /// Default 20.
+    /// Default 40. The elements' dispersion error falls as h²: against 80 per wavelength
+    /// the case study's point receptance is 1.7-2.0 % off (complex, at 20 kHz) with 40,
+    /// 7.9-9.1 % with 20, seen as the periodic-support features shifted up in frequency;
+    /// the FE solve takes well under a second either way, the fit after it about 5 s.
     #[serde(default = "default_epw")]
     pub elements_per_wavelength: f64,
     /// Bays kept explicitly either side of the contact (output positions for the decay
@@ -125,7 +128,7 @@ fn default_points() -> usize {
     400
 }
 fn default_epw() -> f64 {
-    20.0
+    40.0
 }
 fn default_near() -> usize {
     20

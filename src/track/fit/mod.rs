@@ -41,12 +41,17 @@
 //!    with a larger `highest_pole_multiple` (4: within 0.9 dB).
 //!
 //! For the case study (UIC60 on 0.6 m sleepers above a sleeper, 50 Hz-20 kHz) this gives
-//! at most 0.81 dB error from 100 Hz to 20 kHz vertically (60 terms) and 1.05 dB laterally
-//! (57 terms; 0.91 dB below 10 kHz), where the fixed-pole fit alone stays 3-4 dB off at the
+//! at most 0.79 dB error from 100 Hz to 20 kHz vertically (71 terms) and 0.94 dB laterally
+//! (72 terms; 0.81 dB below 10 kHz), where the fixed-pole fit alone stays 3-4 dB off at the
 //! narrow periodic-support peaks and antiresonances.
 
 use nalgebra::Complex;
 use serde::Serialize;
+
+/// The fit's accuracy target, dB: the largest magnitude error above 100 Hz a fit should
+/// reach (the relocation aims at [`FitSettings::target_max_error_db`], a margin under it).
+/// A fit further off is reported (the run's warnings).
+pub const FIT_ACCURACY_DB: f64 = 1.0;
 
 use super::receptance::Receptance;
 
