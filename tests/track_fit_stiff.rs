@@ -2,6 +2,8 @@
 //! 5e10 N/m, no resonance in the band) invents no resonance: no term inside the band
 //! dissipates more than the data does around its natural frequency.
 
+use dither_opt::report::data::WarningKind;
+use dither_opt::run::track_fit_warning;
 use dither_opt::track::{fit_passive, log_grid, FitSettings, PassiveModel, Receptance};
 use nalgebra::Complex;
 
@@ -77,6 +79,16 @@ fn stiff_support_gets_no_invented_resonance() {
         "{}",
         report.max_error_db_above_100_hz
     );
+    // A fit that misses the 1 dB target is reported, with its error and the remedy.
+    let warning = track_fit_warning("vertical", &report).expect("a fit over 1 dB is reported");
+    assert_eq!(warning.kind, WarningKind::Accuracy);
+    let error = format!("{:.2} dB", report.max_error_db_above_100_hz);
+    assert!(warning.message.contains(&error), "{}", warning.message);
+    assert!(
+        warning.message.contains("highest_pole_multiple = 4"),
+        "{}",
+        warning.message
+    );
 }
 
 /// With poles allowed up to 4 times the band top, the stiff support (a 5e10 N/m seat on a
@@ -105,6 +117,7 @@ fn stiff_support_is_fitted_with_poles_far_above_the_band() {
         "{}",
         report.max_error_db_above_100_hz
     );
+    assert!(track_fit_warning("vertical", &report).is_none());
     let (ratio, fk, zeta) = worst_invented_dissipation(&model, &data);
     assert!(
         ratio <= 2.0 * (1.0 + 1e-6),

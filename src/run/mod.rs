@@ -443,38 +443,51 @@ fn margin_designs(
     designs
 }
 
-/// One warning per track fit further off its receptance than
-/// [`crate::track::FIT_ACCURACY_DB`] above 100 Hz: the rail's motion at the contact, and so
-/// the squeal's and the rail dither's levels, are uncertain by as much at those frequencies.
+/// The warning for one direction's track fit (`direction`: "vertical" or "lateral") when it
+/// is further off its receptance than [`crate::track::FIT_ACCURACY_DB`] above 100 Hz: the
+/// rail's motion at the contact, and so the squeal's and the rail dither's levels, are
+/// uncertain by as much at those frequencies. `None` for a fit within the target.
+pub fn track_fit_warning(
+    direction: &str,
+    report: &crate::track::DirectionFitReport,
+) -> Option<Warning> {
+    let target = crate::track::FIT_ACCURACY_DB;
+    if report.max_error_db_above_100_hz <= target {
+        return None;
+    }
+    let worst = report
+        .decades
+        .iter()
+        .max_by(|a, b| a.max_error_db.total_cmp(&b.max_error_db));
+    let place = worst.map_or(String::new(), |d| {
+        format!(
+            ", at {:.0}-{:.0} Hz (RMS there {:.2} dB)",
+            d.low_hz, d.high_hz, d.rms_error_db
+        )
+    });
+    Some(Warning {
+        kind: WarningKind::Accuracy,
+        message: format!(
+            "track: the {direction} receptance's fit ({} terms) is up to {:.2} dB off the \
+             receptance above 100 Hz{place}, against the fit's {target} dB target: the rail's \
+             motion at the contact is uncertain by as much there ([track.fit]: more terms \
+             with max_order; a stiff, nearly real receptance needs highest_pole_multiple = 4)",
+            report.order, report.max_error_db_above_100_hz
+        ),
+    })
+}
+
+/// The track's fit warnings ([`track_fit_warning`] per direction, and the coupled
+/// vertical-lateral fit's diagonal against the same target).
 fn track_fit_warnings(track: &crate::track::TrackModel) -> Vec<Warning> {
     let target = crate::track::FIT_ACCURACY_DB;
-    let mut out = Vec::new();
-    for (direction, r) in [
+    let mut out: Vec<Warning> = [
         ("vertical", &track.report.vertical),
         ("lateral", &track.report.lateral),
-    ] {
-        if r.max_error_db_above_100_hz > target {
-            let worst = r
-                .decades
-                .iter()
-                .max_by(|a, b| a.max_error_db.total_cmp(&b.max_error_db));
-            let place = worst.map_or(String::new(), |d| {
-                format!(
-                    ", at {:.0}-{:.0} Hz (RMS there {:.2} dB)",
-                    d.low_hz, d.high_hz, d.rms_error_db
-                )
-            });
-            out.push(Warning {
-                kind: WarningKind::Accuracy,
-                message: format!(
-                    "track: the {direction} receptance's fit ({} terms) is up to {:.2} dB off \
-                     the receptance above 100 Hz{place}, against the fit's {target} dB target: \
-                     the rail's motion at the contact is uncertain by as much there",
-                    r.order, r.max_error_db_above_100_hz
-                ),
-            });
-        }
-    }
+    ]
+    .into_iter()
+    .filter_map(|(direction, r)| track_fit_warning(direction, r))
+    .collect();
     if let Some(c) = &track.coupled {
         let worst = c.report.max_error_db[0].max(c.report.max_error_db[1]);
         if worst > target {

@@ -28,7 +28,7 @@ pub struct FitSettings {
     /// are not constrained by the receptance and, with a falling friction law, gave spurious
     /// fast-growing eigenvalues (27-60 kHz with a multiple of 3). A stiff, nearly real
     /// receptance (a near-rigid support, an imported measurement of one) needs about 4: with
-    /// 1.25 its fit stays about 2.7 dB off at the band top, with 4 within 0.9 dB (its stiffness
+    /// 1.25 its fit stays about 2.7 dB off at the band top, with 4 within 0.4 dB (its stiffness
     /// lives in poles far above the band).
     #[serde(default = "default_high")]
     pub highest_pole_multiple: f64,

@@ -38,7 +38,7 @@
 //!    up to the band top needs a pole far above the top, and within
 //!    `highest_pole_multiple` the fit otherwise offsets the rise towards the terms above
 //!    the top with lightly damped terms just below it. Such data is fitted within 1 dB only
-//!    with a larger `highest_pole_multiple` (4: within 0.9 dB).
+//!    with a larger `highest_pole_multiple` (4: within 0.4 dB).
 //!
 //! For the case study (UIC60 on 0.6 m sleepers above a sleeper, 50 Hz-20 kHz) this gives
 //! at most 0.79 dB error from 100 Hz to 20 kHz vertically (71 terms) and 0.94 dB laterally
