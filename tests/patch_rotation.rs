@@ -360,3 +360,57 @@ fn a_partner_radiates_as_its_cos_member_turned_by_a_quarter_period() {
         );
     }
 }
+
+/// The dither sensitivities' sums taken order by order (`OrderSums`) equal the sums entry by
+/// entry, `Σ_e w_e g_e(t)`, at every step of a 0.1 s run: modes of orders 2, 3 and 5 (two of
+/// order 2, with different face slopes, and the partners three irregularly placed patches
+/// excite), each with its own weights. The two sums differ only in the order of the additions:
+/// 1e-12 of the sum of the terms' magnitudes is allowed (about 50 ulps).
+#[test]
+fn order_sums_equal_the_entry_sums() {
+    let mode = |n: u32, slope: f64| {
+        let mut m = one_pair_wheel(n).modes[0].clone();
+        m.face.axial[2] = 0.15 * slope;
+        m
+    };
+    let mut wheel = one_pair_wheel(2);
+    wheel.modes = vec![mode(2, 0.1), mode(3, 0.07), mode(2, -0.04), mode(5, 0.12)];
+    let set = patch_set(
+        [0.3, 1.9, 4.1]
+            .iter()
+            .map(|&angle| Patch {
+                angle,
+                polarity: 1.0,
+            })
+            .collect(),
+    );
+    let patched = PatchedWheel::new(&set, &wheel, Some(40.0));
+    let rotation = patched.rotation.as_ref().expect("rotating");
+    let mut stepper = rotation.stepper(5e-6);
+    let entries: Vec<usize> = (0..stepper.entry_modes().len()).collect();
+    assert!(entries.len() >= 6, "{} entries", entries.len());
+    let weights: Vec<[f64; 3]> = entries
+        .iter()
+        .map(|&e| {
+            let x = e as f64 + 1.0;
+            [x.sin(), 1.0 / x, -0.3 * x]
+        })
+        .collect();
+    let sums = stepper.order_sums(&entries, &weights);
+    assert_eq!(sums.len(), 3, "orders 2, 3 and 5");
+    let base = [0.25, -1.5, 3.0];
+    let mut worst = 0.0f64;
+    for _ in 0..20_000 {
+        stepper.step();
+        let by_order = stepper.weighted_sums(&sums, base);
+        for c in 0..3 {
+            let (mut direct, mut scale) = (base[c], base[c].abs());
+            for (w, g) in weights.iter().zip(stepper.gains()) {
+                direct += w[c] * g;
+                scale += (w[c] * g).abs();
+            }
+            worst = worst.max((by_order[c] - direct).abs() / scale);
+        }
+    }
+    assert!(worst < 1e-12, "largest relative difference {worst:e}");
+}

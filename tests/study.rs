@@ -240,8 +240,20 @@ fn a_local_study_runs_every_variant_and_merges_their_results() {
         "no variant has a design quieter than no control: {rows:?}"
     );
     // Each row's changes move no control's levels: the rows are not one variant four times.
-    let levels: BTreeSet<&String> = rows.iter().map(|r| &r["baseline_peak_db"]).collect();
-    assert_eq!(levels.len(), rows.len(), "{rows:?}");
+    // The robust row's no control is the worst case over its two conditions, of which the
+    // nominal is one: at least the nominal row's, equal when the scenario is the quieter.
+    let single: BTreeSet<&String> = rows
+        .iter()
+        .filter(|r| r["variant"] != "robust")
+        .map(|r| &r["baseline_peak_db"])
+        .collect();
+    assert_eq!(single.len(), rows.len() - 1, "{rows:?}");
+    let level = |r: &BTreeMap<String, String>| {
+        r["baseline_peak_db"]
+            .parse::<f64>()
+            .expect("no control's level")
+    };
+    assert!(level(&rows[1]) >= level(&rows[0]), "{rows:?}");
     assert_eq!(
         rows[1]["conditions"], "2",
         "the robust variant's design: {rows:?}"
