@@ -128,8 +128,8 @@ fn band_reduction(model: &Model) -> f64 {
 /// driven through the n = 2 sideband, so a seed lies at 1791.53 - 2 Omega / 2 pi = 1782.9 Hz
 /// (Omega = V / r0 = 12.5 / 0.46 rad/s). The patches quench the squeal there at a seed
 /// amplitude (0.75 of the log range, 53.2 V): a known quench of the shipped problem, the
-/// squeal's peak (without the dither tone) below 30 dB against the baseline's 60.5 dB, within 3 Hz of where 3 Hz off gives
-/// nothing (1780 and 1786 Hz squeal at 60.5 dB).
+/// squeal's peak (without the dither tone) below 30 dB against the baseline's 60.7 dB, within
+/// 3 Hz of where 3 Hz off gives nothing (1780 and 1786 Hz squeal at 60.5 dB).
 #[test]
 fn a_patch_seed_lands_in_the_sideband_valley_of_the_unstable_4_0_mode() {
     use dither_opt::model::{resonance_frequencies, SEED_AMPLITUDE_FRACTIONS};
