@@ -305,9 +305,9 @@ impl RotationStepper {
                 }
             };
             let o = &mut orders[at];
-            for c in 0..3 {
-                o.cos[c] += w[c] * self.cos[e];
-                o.sin[c] += w[c] * self.sin[e];
+            for (c, &weight) in w.iter().enumerate() {
+                o.cos[c] += weight * self.cos[e];
+                o.sin[c] += weight * self.sin[e];
             }
         }
         OrderSums { orders }
