@@ -267,6 +267,14 @@ impl RotationStepper {
     /// Moves one step on; the inputs are then [`RotationStepper::gains`].
     #[inline]
     pub fn step(&mut self) {
+        self.step_phasors();
+        self.update_gains();
+    }
+
+    /// Moves the phasors one step on without updating [`RotationStepper::gains`]: for a
+    /// caller that takes the inputs it needs with [`RotationStepper::gain`].
+    #[inline]
+    pub fn step_phasors(&mut self) {
         self.steps += 1;
         if self.steps.is_multiple_of(RESYNC_STEPS) {
             let t = self.steps as f64 * self.time_step;
@@ -284,7 +292,14 @@ impl RotationStepper {
                 ps[o] = s * cr[o] + c * sr[o];
             }
         }
-        self.update_gains();
+    }
+
+    /// Input per volt of entry `e` at the current phasors (what [`RotationStepper::gains`]
+    /// holds after [`RotationStepper::step`]).
+    #[inline]
+    pub fn gain(&self, e: usize) -> f64 {
+        let o = self.order[e];
+        self.cos[e] * self.phasor_cos[o] + self.sin[e] * self.phasor_sin[o]
     }
 
     /// The sums `sum_e w_e g_e(t)` over `entries` of three weights each (`weights[i]` for

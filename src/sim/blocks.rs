@@ -172,12 +172,15 @@ impl Body {
         ])
     }
 
-    /// Sets block `blocks[i]`'s dither input to `gains[i]` (every index a block, as
-    /// [`Body::dither_factors`] checks); the body's `sensitivities` are not updated.
-    pub fn set_dither_inputs(&mut self, blocks: &[usize], gains: &[f64]) {
+    /// Sets block `blocks[i]`'s dither input to `gain(i)` (every index a block, as
+    /// [`Body::dither_factors`] checks), in one pass; the body's `sensitivities` are not
+    /// updated.
+    #[inline]
+    pub fn set_dither_inputs_with(&mut self, blocks: &[usize], gain: impl Fn(usize) -> f64) {
         let dither = &mut self.k.dither[..self.len];
         let mut any = false;
-        for (&j, &g) in blocks.iter().zip(gains) {
+        for (i, &j) in blocks.iter().enumerate() {
+            let g = gain(i);
             dither[j] = g;
             any |= g != 0.0;
         }

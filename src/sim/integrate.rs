@@ -37,12 +37,10 @@ use crate::contact::{FrictionLaw, FrictionMemory};
 /// order (their factors are constant over the run, so the sums are prepared once).
 struct RotatingInputs {
     stepper: RotationStepper,
-    /// Entry indices into the stepper's gains and their blocks.
+    /// Entry indices into the stepper and their blocks.
     entries: Vec<usize>,
     blocks: Vec<usize>,
     sensitivities: OrderSums,
-    /// Gains of the listed entries (contiguous, in list order).
-    gains: Vec<f64>,
 }
 
 impl RotatingInputs {
@@ -58,13 +56,11 @@ impl RotatingInputs {
             }
         }
         let sensitivities = stepper.order_sums(&entries, &factors);
-        let gains = vec![0.0; entries.len()];
         Self {
             stepper,
             entries,
             blocks,
             sensitivities,
-            gains,
         }
     }
 }
@@ -78,12 +74,9 @@ fn rotate_patches(
     s: &mut Sensitivities,
     fixed: [f64; 3],
 ) {
-    r.stepper.step();
-    let all = r.stepper.gains();
-    for (g, &e) in r.gains.iter_mut().zip(&r.entries) {
-        *g = all[e];
-    }
-    wheel.set_dither_inputs(&r.blocks, &r.gains);
+    r.stepper.step_phasors();
+    let (stepper, entries) = (&r.stepper, &r.entries);
+    wheel.set_dither_inputs_with(&r.blocks, |i| stepper.gain(entries[i]));
     let [vel_lat, disp_vert, disp_lat] = r.stepper.weighted_sums(&r.sensitivities, fixed);
     s.vel_lat_dither = vel_lat;
     s.disp_vert_dither = disp_vert;

@@ -46,8 +46,8 @@ pub fn recycle(output: SimOutput) {
 /// mode is read out of it.
 const TILE: usize = 64;
 
-/// The rotating patch inputs of the wheel: the stepper's entries the run applies (indices
-/// into its gains) and the blocks they drive.
+/// The rotating patch inputs of the wheel: the indices of the stepper's entries the run
+/// applies and the blocks they drive.
 pub(super) struct Rotating<'a> {
     pub entries: &'a [usize],
     pub blocks: &'a [usize],
@@ -157,7 +157,6 @@ impl WindowReplay {
         };
         wheel.restore_state(&snap.state);
         let mut stepper = snap.stepper.clone();
-        let mut gains = vec![0.0; rotation.as_ref().map_or(0, |r| r.entries.len())];
         let stride = wheel.padded_len();
         let mut tile = vec![0.0; stride * TILE];
         let n = self.forces.len();
@@ -165,12 +164,9 @@ impl WindowReplay {
             let [fl, fv, u] = self.forces[(k - 1) % n];
             wheel.sweep(fl, fv, u);
             if let (Some(s), Some(r)) = (stepper.as_mut(), rotation.as_ref()) {
-                s.step();
-                let all = s.gains();
-                for (g, &e) in gains.iter_mut().zip(r.entries) {
-                    *g = all[e];
-                }
-                wheel.set_dither_inputs(r.blocks, &gains);
+                s.step_phasors();
+                let s = &*s;
+                wheel.set_dither_inputs_with(r.blocks, |i| s.gain(r.entries[i]));
             }
             if k < first {
                 continue;
