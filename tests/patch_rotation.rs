@@ -405,7 +405,8 @@ fn order_sums_equal_the_entry_sums() {
         let by_order = stepper.weighted_sums(&sums, base);
         for c in 0..3 {
             let (mut direct, mut scale) = (base[c], base[c].abs());
-            for (w, g) in weights.iter().zip(stepper.gains()) {
+            for (e, w) in weights.iter().enumerate() {
+                let g = stepper.gain(e);
                 direct += w[c] * g;
                 scale += (w[c] * g).abs();
             }

@@ -181,7 +181,6 @@ impl PatchRotation {
             phasor_sin: Vec::new(),
             step_cos: Vec::new(),
             step_sin: Vec::new(),
-            gains: vec![0.0; n],
             time_step,
             steps: 0,
         };
@@ -204,7 +203,6 @@ impl PatchRotation {
             stepper.sin.push(i.sin);
             stepper.order.push(order);
         }
-        stepper.update_gains();
         stepper
     }
 }
@@ -232,28 +230,16 @@ pub struct RotationStepper {
     /// e^{i n Omega h} of each order.
     step_cos: Vec<f64>,
     step_sin: Vec<f64>,
-    /// Input per volt of each entry at the current step.
-    gains: Vec<f64>,
     time_step: f64,
     steps: u64,
 }
 
 impl RotationStepper {
-    fn update_gains(&mut self) {
-        let n = self.gains.len();
-        let (cos, sin, order) = (&self.cos[..n], &self.sin[..n], &self.order[..n]);
-        let (pc, ps) = (&self.phasor_cos, &self.phasor_sin);
-        for (i, g) in self.gains.iter_mut().enumerate() {
-            let o = order[i];
-            *g = cos[i] * pc[o] + sin[i] * ps[o];
-        }
-    }
-
     /// Calls `apply(mode, input per volt)` for every driven mode at the current time.
     #[inline]
     pub fn current(&self, mut apply: impl FnMut(usize, f64)) {
-        for (&mode, &g) in self.mode.iter().zip(&self.gains) {
-            apply(mode, g);
+        for (e, &mode) in self.mode.iter().enumerate() {
+            apply(mode, self.gain(e));
         }
     }
 
@@ -264,17 +250,10 @@ impl RotationStepper {
         self.current(apply);
     }
 
-    /// Moves one step on; the inputs are then [`RotationStepper::gains`].
+    /// Moves one step on: the phasors advance, and [`RotationStepper::gain`] gives the
+    /// inputs at the new time.
     #[inline]
     pub fn step(&mut self) {
-        self.step_phasors();
-        self.update_gains();
-    }
-
-    /// Moves the phasors one step on without updating [`RotationStepper::gains`]: for a
-    /// caller that takes the inputs it needs with [`RotationStepper::gain`].
-    #[inline]
-    pub fn step_phasors(&mut self) {
         self.steps += 1;
         if self.steps.is_multiple_of(RESYNC_STEPS) {
             let t = self.steps as f64 * self.time_step;
@@ -294,8 +273,7 @@ impl RotationStepper {
         }
     }
 
-    /// Input per volt of entry `e` at the current phasors (what [`RotationStepper::gains`]
-    /// holds after [`RotationStepper::step`]).
+    /// Input per volt of entry `e` at the current step.
     #[inline]
     pub fn gain(&self, e: usize) -> f64 {
         let o = self.order[e];
@@ -305,27 +283,21 @@ impl RotationStepper {
     /// The sums `sum_e w_e g_e(t)` over `entries` of three weights each (`weights[i]` for
     /// entry `entries[i]`), prepared to be taken order by order ([`OrderSums`]).
     pub fn order_sums(&self, entries: &[usize], weights: &[[f64; 3]]) -> OrderSums {
-        let mut orders: Vec<OrderSum> = Vec::new();
+        let mut orders: Vec<Option<OrderSum>> = vec![None; self.rate.len()];
         for (&e, w) in entries.iter().zip(weights) {
-            let order = self.order[e];
-            let at = match orders.iter().position(|o| o.order == order) {
-                Some(at) => at,
-                None => {
-                    orders.push(OrderSum {
-                        order,
-                        cos: [0.0; 3],
-                        sin: [0.0; 3],
-                    });
-                    orders.len() - 1
-                }
-            };
-            let o = &mut orders[at];
+            let o = orders[self.order[e]].get_or_insert(OrderSum {
+                order: self.order[e],
+                cos: [0.0; 3],
+                sin: [0.0; 3],
+            });
             for (c, &weight) in w.iter().enumerate() {
                 o.cos[c] += weight * self.cos[e];
                 o.sin[c] += weight * self.sin[e];
             }
         }
-        OrderSums { orders }
+        OrderSums {
+            orders: orders.into_iter().flatten().collect(),
+        }
     }
 
     /// `base` plus the weighted sums of the inputs at the current step (see
@@ -345,11 +317,6 @@ impl RotationStepper {
     /// The wheel mode of each entry, in entry order.
     pub fn entry_modes(&self) -> &[usize] {
         &self.mode
-    }
-
-    /// Input per volt of each entry at the current step, in entry order.
-    pub fn gains(&self) -> &[f64] {
-        &self.gains
     }
 
     /// Calls `mark(mode)` for every driven mode.

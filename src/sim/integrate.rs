@@ -74,7 +74,7 @@ fn rotate_patches(
     s: &mut Sensitivities,
     fixed: [f64; 3],
 ) {
-    r.stepper.step_phasors();
+    r.stepper.step();
     let (stepper, entries) = (&r.stepper, &r.entries);
     wheel.set_dither_inputs_with(&r.blocks, |i| stepper.gain(entries[i]));
     let [vel_lat, disp_vert, disp_lat] = r.stepper.weighted_sums(&r.sensitivities, fixed);

@@ -164,7 +164,7 @@ impl WindowReplay {
             let [fl, fv, u] = self.forces[(k - 1) % n];
             wheel.sweep(fl, fv, u);
             if let (Some(s), Some(r)) = (stepper.as_mut(), rotation.as_ref()) {
-                s.step_phasors();
+                s.step();
                 let s = &*s;
                 wheel.set_dither_inputs_with(r.blocks, |i| s.gain(r.entries[i]));
             }
