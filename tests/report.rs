@@ -492,6 +492,7 @@ fn robust_designs_are_compared_with_the_robust_no_control() {
         peak_spl_db: 120.0,
         total_spl_db: 119.0,
         conditions: Vec::new(),
+        not_judged: Vec::new(),
     });
     write_report(tmp.path(), &data).expect("report");
     let md = fs::read_to_string(tmp.path().join("report.md")).expect("md");

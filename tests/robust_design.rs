@@ -169,3 +169,109 @@ fn bad_robust_sections_name_the_field() {
         assert!(message.contains("robust-edited.toml:"), "{message}");
     }
 }
+
+/// `[robust] stop_once_no_better`: a design whose first judged conditions (the nominal and
+/// the one where no control is loudest) already make it no better than no control, and
+/// which quenches neither, is judged there only. Its levels are then lower bounds of its worst case over every condition, and
+/// no control's worst case is within the front resolution of them, so the run's end would
+/// drop it from the front by the same rule whatever the other conditions give. A design not
+/// stopped is judged exactly as without the option. The bounds follow from the worst case
+/// being a maximum (no tolerance: the judged conditions are the same runs, bit for bit).
+#[test]
+fn a_design_no_better_than_no_control_is_stopped_with_lower_bounds() {
+    let mut model = model().clone();
+    model.loaded.problem.robust.stop_once_no_better = true;
+    // Any fall of the squeal's own peak below no control's counts as quenched here, so
+    // that in these short runs some designs go on to every condition as well.
+    model.metrics.squeal_prominence_db = 0.0;
+    let problem = DesignProblem::robust(&model).unwrap();
+    let no_control = problem.judge(&DesignPoint::BASELINE);
+    let no_control_robust = no_control.details.robust.as_ref().expect("robust figures");
+    assert!(
+        no_control_robust.complete(),
+        "no control is judged everywhere"
+    );
+    let resolution = model.loaded.problem.design.front_resolution_db;
+    let (stack, _) = model.actuator("rail-stack").expect("the stack");
+    let (patches, _) = model.actuator("wheel-patches").expect("the patches");
+    let (mut stopped, mut judged_fully) = (0, 0);
+    for (actuator, amplitude, frequency) in [
+        (stack, 10.0, 10_000.0),
+        (stack, 2.0, 1_800.0),
+        (patches, 100.0, 1_783.0),
+        (patches, 5.0, 5_000.0),
+    ] {
+        let point = DesignPoint {
+            actuator: Some(actuator),
+            amplitude,
+            frequency,
+            relative_bandwidth: None,
+        };
+        let staged = problem.judge(&point);
+        let full = problem.judge_at_every_condition(&point);
+        let (s, f) = (
+            staged.details.robust.as_ref().expect("robust"),
+            full.details.robust.as_ref().expect("robust"),
+        );
+        assert!(f.complete());
+        assert_eq!(s.condition_count(), f.conditions.len());
+        if s.complete() {
+            judged_fully += 1;
+            assert_eq!(staged.objectives, full.objectives, "{point:?}");
+            assert_eq!(s, f);
+            continue;
+        }
+        stopped += 1;
+        // The nominal first (the design's own figures stay the nominal's), then the
+        // condition where no control is loudest.
+        assert_eq!(s.conditions[0].name, "nominal");
+        let loudest = no_control_robust
+            .conditions
+            .iter()
+            .max_by(|a, b| a.peak_spl_db.unwrap().total_cmp(&b.peak_spl_db.unwrap()))
+            .expect("conditions");
+        assert!(s.conditions.iter().any(|c| c.name == loudest.name));
+        assert!(s.conditions.len() <= 2);
+        assert_eq!(s.quenched_count(), 0, "a design that quenches goes on");
+        assert_eq!(staged.details.headline, full.details.headline);
+        for c in &s.conditions {
+            let same = f
+                .conditions
+                .iter()
+                .find(|g| g.name == c.name)
+                .expect("a condition");
+            assert_eq!(c, same, "the judged conditions are the full judgement's");
+        }
+        assert!(s
+            .not_judged
+            .iter()
+            .all(|n| s.conditions.iter().all(|c| &c.name != n)));
+        for k in 0..2 {
+            assert!(staged.objectives[k] <= full.objectives[k], "a lower bound");
+            assert!(
+                no_control.objectives[k] <= staged.objectives[k] + resolution,
+                "stopped although better than no control: {:?} against {:?}",
+                staged.objectives,
+                no_control.objectives
+            );
+        }
+    }
+    assert!(stopped > 0, "no design was stopped: the test shows nothing");
+    assert!(
+        judged_fully > 0,
+        "every design was stopped: the other branch is not shown"
+    );
+    eprintln!("{stopped} stopped, {judged_fully} judged at every condition");
+}
+
+#[test]
+fn stopping_once_no_better_needs_the_worst_case() {
+    let text = robust_text().replacen(
+        "statistic = \"worst\"",
+        "statistic = \"quantile\"\nquantile = 0.8\nstop_once_no_better = true",
+        1,
+    );
+    let message = load(&text).expect_err("refused").to_string();
+    assert!(message.contains("robust.stop_once_no_better"), "{message}");
+    assert!(message.contains("robust-edited.toml:"), "{message}");
+}

@@ -185,7 +185,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         std::iter::once(&baseline_run)
             .chain(design_run.as_ref())
             .filter_map(|sim| {
-                let e = problem.judge(&sim.outcome.design);
+                let e = problem.judge_at_every_condition(&sim.outcome.design);
                 e.details.robust.map(|r| (sim.label.clone(), r))
             })
             .collect()

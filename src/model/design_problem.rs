@@ -16,6 +16,7 @@ use super::{ConditionFigures, DesignOutcome, DesignPoint, Model, ModelError, Rob
 use crate::actuator::limits;
 use crate::optimise::{Category, Design, EvalState, Evaluation, Evaluator, LinearConstraint};
 use crate::pareto::Resolution;
+use crate::problem::robust::RobustStatistic;
 
 /// Names of the constraint slots, fixed for every category so that the optimiser sees one
 /// constraint vector; a limit an actuator does not have reads -1 (satisfied by a margin).
@@ -82,9 +83,9 @@ pub struct DesignProblem<'a> {
     /// Seed frequencies per entry (Hz, [`resonance_frequencies`]), found once: an
     /// eigen-analysis of the coupled system per entry.
     seed_frequencies: OnceLock<Vec<Vec<f64>>>,
-    /// No control at every condition, in condition order, run once: what "quenched" at a
-    /// condition is judged against.
-    no_control: OnceLock<Vec<DesignOutcome>>,
+    /// No control at every condition, in condition order, run once and scored: what
+    /// "quenched" at a condition is judged against.
+    no_control: OnceLock<Vec<Evaluation<DesignOutcome>>>,
 }
 
 impl<'a> DesignProblem<'a> {
@@ -124,12 +125,23 @@ impl<'a> DesignProblem<'a> {
     }
 
     /// A catalogue design judged as the search judges it: at the nominal condition, or
-    /// over every condition of `[robust]`.
+    /// over the conditions of `[robust]` (with `stop_once_no_better`, over the first ones
+    /// only when those already show it no better than no control).
     pub fn judge(&self, point: &DesignPoint) -> Evaluation<DesignOutcome> {
+        self.judge_with(point, true)
+    }
+
+    /// [`Self::judge`] at every condition of `[robust]`, whatever `stop_once_no_better`
+    /// says: for a look at each condition.
+    pub fn judge_at_every_condition(&self, point: &DesignPoint) -> Evaluation<DesignOutcome> {
+        self.judge_with(point, false)
+    }
+
+    fn judge_with(&self, point: &DesignPoint, may_stop: bool) -> Evaluation<DesignOutcome> {
         let mut evaluation = if self.conditions.is_empty() {
             self.scored(self.model.evaluate(point))
         } else {
-            self.robust_evaluation(point)
+            self.robust_evaluation(point, may_stop)
         };
         if self.effort_objective() {
             // The same under every condition: it depends on V0, f0 and the actuator only.
@@ -224,54 +236,78 @@ impl<'a> DesignProblem<'a> {
         }
     }
 
-    /// One design over every condition, combined by the robust statistic.
-    fn robust_evaluation(&self, point: &DesignPoint) -> Evaluation<DesignOutcome> {
+    /// One design over every condition, combined by the robust statistic; with `[robust]
+    /// stop_once_no_better`, over the first conditions only when those already show it no
+    /// better than no control ([`Self::first_judged`], [`Self::no_better`]).
+    fn robust_evaluation(&self, point: &DesignPoint, may_stop: bool) -> Evaluation<DesignOutcome> {
         let robust = &self.model.loaded.problem.robust;
         let models = self.described_models();
         let no_control = self.no_control.get_or_init(|| {
             models
                 .par_iter()
-                .map(|(_, _, m)| m.evaluate(&DesignPoint::BASELINE))
+                .map(|(_, _, m)| self.scored(m.evaluate(&DesignPoint::BASELINE)))
                 .collect()
         });
-        // Collected in condition order: the result does not depend on the thread count. No
-        // control is the run already made for `no_control`.
-        let scored: Vec<Evaluation<DesignOutcome>> = models
-            .par_iter()
-            .zip(no_control)
-            .map(|((_, _, m), base)| {
-                if *point == DesignPoint::BASELINE {
-                    self.scored(base.clone())
-                } else {
-                    self.scored(m.evaluate(point))
+        // Each condition's run, in condition order whatever the thread count. No control is
+        // the run already made for `no_control`.
+        let run = |indices: &[usize]| -> Vec<(usize, Evaluation<DesignOutcome>)> {
+            indices
+                .par_iter()
+                .map(|&c| {
+                    let e = if *point == DesignPoint::BASELINE {
+                        no_control[c].clone()
+                    } else {
+                        self.scored(models[c].2.evaluate(point))
+                    };
+                    (c, e)
+                })
+                .collect()
+        };
+        let staged = may_stop
+            && robust.stop_once_no_better
+            && robust.statistic == RobustStatistic::Worst
+            && *point != DesignPoint::BASELINE;
+        let all: Vec<usize> = (0..models.len()).collect();
+        let mut scored = if staged {
+            let first = Self::first_judged(robust.include_nominal, no_control);
+            let mut scored = run(&first);
+            if !self.no_better(&scored, no_control) {
+                let rest: Vec<usize> = all.iter().copied().filter(|c| !first.contains(c)).collect();
+                scored.extend(run(&rest));
+            }
+            scored
+        } else {
+            run(&all)
+        };
+        scored.sort_by_key(|(c, _)| *c);
+        let not_judged: Vec<String> = all
+            .iter()
+            .filter(|c| !scored.iter().any(|(j, _)| j == *c))
+            .map(|&c| models[c].0.to_string())
+            .collect();
+        let margin = self.model.metrics.squeal_prominence_db;
+        let figures: Vec<ConditionFigures> = scored
+            .iter()
+            .map(|(c, e)| {
+                let (name, inputs, _) = models[*c];
+                ConditionFigures {
+                    name: name.to_string(),
+                    inputs: inputs.to_string(),
+                    squeals: e.details.squeals_against(&no_control[*c].details, margin),
+                    state: e.details.state.describe(),
+                    peak_spl_db: e.details.first_level(),
+                    total_spl_db: e.details.second_level(),
+                    peak_frequency_hz: e.details.metrics.as_ref().map(|m| m.peak_frequency_hz),
+                    feasible: e.details.feasible(),
                 }
             })
             .collect();
-        let margin = self.model.metrics.squeal_prominence_db;
-        let figures: Vec<ConditionFigures> = models
-            .iter()
-            .zip(&scored)
-            .zip(no_control)
-            .map(|(((name, inputs, _), e), base)| ConditionFigures {
-                name: name.to_string(),
-                inputs: inputs.to_string(),
-                squeals: e.details.squeals_against(base, margin),
-                state: e.details.state.describe(),
-                peak_spl_db: e.details.first_level(),
-                total_spl_db: e.details.second_level(),
-                peak_frequency_hz: e.details.metrics.as_ref().map(|m| m.peak_frequency_hz),
-                feasible: e.details.feasible(),
-            })
-            .collect();
-        let failed = models
-            .iter()
-            .zip(&scored)
-            .find_map(|((name, _, _), e)| match &e.state {
-                EvalState::Failed(why) => Some(format!("at condition \"{name}\": {why}")),
-                EvalState::Ok => None,
-            });
+        let failed = scored.iter().find_map(|(c, e)| match &e.state {
+            EvalState::Failed(why) => Some(format!("at condition \"{}\": {why}", models[*c].0)),
+            EvalState::Ok => None,
+        });
         let combine = |k: usize| -> f64 {
-            let values: Vec<f64> = scored.iter().map(|e| e.objectives[k]).collect();
+            let values: Vec<f64> = scored.iter().map(|(_, e)| e.objectives[k]).collect();
             robust.combine(&values)
         };
         let (objectives, state) = match failed {
@@ -282,20 +318,21 @@ impl<'a> DesignProblem<'a> {
             .map(|k| {
                 scored
                     .iter()
-                    .map(|e| e.constraints[k])
+                    .map(|(_, e)| e.constraints[k])
                     .fold(f64::NEG_INFINITY, f64::max)
             })
             .collect();
-        let mut details = scored
+        let mut details = std::mem::take(&mut scored)
             .into_iter()
             .next()
-            .map(|e| e.details)
+            .map(|(_, e)| e.details)
             .expect("a robust problem has at least one condition");
         details.robust = Some(RobustFigures {
             statistic: robust.describe(),
             peak_spl_db: objectives[0],
             total_spl_db: objectives[1],
             conditions: figures,
+            not_judged,
         });
         Evaluation {
             objectives,
@@ -303,6 +340,74 @@ impl<'a> DesignProblem<'a> {
             state,
             details,
         }
+    }
+
+    /// The conditions a design is judged at first when it may stop there: the nominal
+    /// (when it is a condition, so that a design's own figures stay the nominal's) and the
+    /// condition where no control is loudest (first headline level, then second; the first
+    /// such in problem order), where a design that does not quench is surest to be no
+    /// better than no control.
+    fn first_judged(include_nominal: bool, no_control: &[Evaluation<DesignOutcome>]) -> Vec<usize> {
+        let level = |c: usize, k: usize| {
+            let o = &no_control[c].objectives;
+            if no_control[c].is_ok() {
+                o[k]
+            } else {
+                f64::NEG_INFINITY
+            }
+        };
+        let loudest = (0..no_control.len())
+            .max_by(|&a, &b| {
+                level(a, 0)
+                    .total_cmp(&level(b, 0))
+                    .then(level(a, 1).total_cmp(&level(b, 1)))
+                    .then(b.cmp(&a))
+            })
+            .unwrap_or(0);
+        let mut first = Vec::new();
+        if include_nominal {
+            first.push(0);
+        }
+        if !first.contains(&loudest) {
+            first.push(loudest);
+        }
+        first
+    }
+
+    /// Whether the conditions judged so far already make a design no better than no
+    /// control over every condition, and it quenches none of them: no control's worst
+    /// case is within the front resolution of (or below) the design's worst case so far in
+    /// both levels. The other conditions can only raise the design's worst case, so the
+    /// run's end would drop it from the front by the same rule (no control is as good in
+    /// every objective, its effort being zero). A design that quenches a judged condition
+    /// goes on to the others: its count of conditions quenched is what ranks the designs
+    /// when none is quieter than no control. A failed condition decides nothing here.
+    fn no_better(
+        &self,
+        scored: &[(usize, Evaluation<DesignOutcome>)],
+        no_control: &[Evaluation<DesignOutcome>],
+    ) -> bool {
+        if scored.iter().any(|(_, e)| !e.is_ok()) || no_control.iter().any(|e| !e.is_ok()) {
+            return false;
+        }
+        let margin = self.model.metrics.squeal_prominence_db;
+        let quenches = scored.iter().any(|(c, e)| {
+            e.details.squeals_against(&no_control[*c].details, margin) == Some(false)
+        });
+        if quenches {
+            return false;
+        }
+        let robust = &self.model.loaded.problem.robust;
+        let resolutions = self.objective_resolutions();
+        (0..2).all(|k| {
+            let design: Vec<f64> = scored.iter().map(|(_, e)| e.objectives[k]).collect();
+            let reference: Vec<f64> = no_control.iter().map(|e| e.objectives[k]).collect();
+            let slack = match resolutions.get(k) {
+                Some(Resolution::Absolute(w)) => *w,
+                _ => 0.0,
+            };
+            robust.combine(&reference) <= robust.combine(&design) + slack
+        })
     }
 
     /// The catalogue design of an optimiser design.

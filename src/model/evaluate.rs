@@ -102,8 +102,14 @@ pub struct RobustFigures {
     pub peak_spl_db: f64,
     /// The combined total SPL, dB re 20 uPa (the second objective).
     pub total_spl_db: f64,
-    /// Each condition's figures, in problem order.
+    /// Each judged condition's figures, in problem order.
     pub conditions: Vec<ConditionFigures>,
+    /// The conditions not judged, in problem order: the design was already no better than
+    /// no control at the ones judged (`[robust] stop_once_no_better`), so the combined
+    /// levels above are lower bounds of its worst case. Empty when every condition was
+    /// judged.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub not_judged: Vec<String>,
 }
 
 impl RobustFigures {
@@ -114,6 +120,27 @@ impl RobustFigures {
             .iter()
             .filter(|c| c.squeals == Some(false))
             .count()
+    }
+
+    /// Whether every condition was judged (the combined levels are the statistic's, not
+    /// lower bounds of it).
+    pub fn complete(&self) -> bool {
+        self.not_judged.is_empty()
+    }
+
+    /// Number of conditions of the design problem, judged or not.
+    pub fn condition_count(&self) -> usize {
+        self.conditions.len() + self.not_judged.len()
+    }
+
+    /// "q of n" conditions quenched, with how many were judged when not all were.
+    pub fn quenched_share(&self) -> String {
+        let (q, n) = (self.quenched_count(), self.condition_count());
+        if self.complete() {
+            format!("{q} of {n}")
+        } else {
+            format!("{q} of {n} ({} judged)", self.conditions.len())
+        }
     }
 }
 

@@ -202,6 +202,15 @@ pub struct RobustInput {
     /// [`super::uncertain`]); the scenarios follow the listed conditions.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub uncertain: Option<UncertainInput>,
+    /// Whether a design stops being judged once it is no better than no control at the
+    /// first conditions judged (the nominal and the condition where no control is loudest)
+    /// and quenches neither: the worst case can only rise with the other conditions, so
+    /// such a design can never be quieter than no control, and its objectives are reported
+    /// as the lower bounds they then are. Only with `statistic = "worst"`. Default false:
+    /// every design is judged at every condition, so that the ranking by conditions
+    /// quenched covers every design.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub stop_once_no_better: bool,
 }
 
 fn default_true() -> bool {
@@ -259,6 +268,12 @@ impl RobustInput {
                 "quantile",
                 "no quantile with statistic = \"worst\" (or statistic = \"quantile\")",
                 q,
+            ),
+            // A quantile of some conditions bounds nothing of the quantile of all.
+            (RobustStatistic::Quantile, _) if self.stop_once_no_better => v.fail(
+                "stop_once_no_better",
+                "false with statistic = \"quantile\" (true needs statistic = \"worst\")",
+                true,
             ),
             _ => {}
         }

@@ -93,8 +93,14 @@ pub fn evaluations_csv(result: &RunResult<DesignOutcome>) -> String {
     );
     for (i, ((_, e), label)) in result.evaluations.iter().zip(&result.labels).enumerate() {
         let d = &e.details;
+        // "q/n"; "q/j of n" for a design judged at j conditions of n only.
         let quenched = d.robust.as_ref().map_or(String::new(), |r| {
-            format!("{}/{}", r.quenched_count(), r.conditions.len())
+            let (q, j) = (r.quenched_count(), r.conditions.len());
+            if r.complete() {
+                format!("{q}/{j}")
+            } else {
+                format!("{q}/{j} of {}", r.condition_count())
+            }
         });
         // The judgement's reason where it failed (a robust design names the condition).
         let state = match &e.state {

@@ -316,6 +316,10 @@ pub struct ParetoPoint {
     pub feasible: bool,
     /// True if non-dominated among the feasible points (listed in the Pareto table).
     pub on_front: bool,
+    /// True if the levels are lower bounds: a robust design stopped once no better than no
+    /// control at the conditions judged (`[robust] stop_once_no_better`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub lower_bound: bool,
 }
 
 /// One-third-octave band level.

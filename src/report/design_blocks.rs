@@ -64,6 +64,16 @@ pub(super) fn robust_blocks(r: &crate::model::RobustFigures, explain: bool, out:
 /// quenches the squeal ([`crate::model::DesignOutcome::squeals_against`] no control there),
 /// and where it does not.
 pub fn quench_share(r: &crate::model::RobustFigures) -> String {
+    if !r.complete() {
+        // Stopped once no better than no control: the share of the judged ones only.
+        return format!(
+            "Quenched in {} of the {} conditions judged; not judged (already no better than \
+             no control at those): {}.",
+            r.quenched_count(),
+            r.conditions.len(),
+            r.not_judged.join(", ")
+        );
+    }
     let n = r.conditions.len();
     let quenched = r.quenched_count();
     let squealing: Vec<&str> = r

@@ -227,11 +227,7 @@ fn comparison(data: &ReportData, designs: &[&DesignSummary]) -> Block {
                 )
             })
     };
-    let quenched = |d: &DesignSummary| {
-        d.robust.as_ref().map_or_else(dash, |r| {
-            format!("{} of {}", r.quenched_count(), r.conditions.len())
-        })
-    };
+    let quenched = |d: &DesignSummary| d.robust.as_ref().map_or_else(dash, |r| r.quenched_share());
     let on_front = |d: &DesignSummary| {
         match data.pareto.iter().find(|q| q.design == d.name) {
             Some(q) if q.on_front => "yes",

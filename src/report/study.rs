@@ -192,7 +192,7 @@ pub fn read_variant_result(
                     .details
                     .robust
                     .as_ref()
-                    .map(|r| (r.quenched_count(), r.conditions.len())),
+                    .map(|r| (r.quenched_count(), r.condition_count())),
             })
         })
         .collect();

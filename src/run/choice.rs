@@ -75,7 +75,8 @@ fn kind<'a>(model: &'a Model, result: &RunResult<DesignOutcome>, i: usize) -> Op
 /// runner-up is the best design of the other kind of actuator, on the front or not (lowest
 /// first headline level among the feasible ones). With an empty front (nothing is quieter
 /// than no control), the candidates are the best design of each kind: the most conditions
-/// quenched, then the lowest first headline level.
+/// quenched, then the lowest first headline level, among the designs judged at every
+/// condition (a design stopped once no better than no control has an incomplete count).
 pub(super) fn answer(model: &Model, result: &RunResult<DesignOutcome>) -> Answer {
     let eval = |i: usize| &result.evaluations[i].1;
     let usable: Vec<usize> = (0..result.evaluations.len())
@@ -92,11 +93,12 @@ pub(super) fn answer(model: &Model, result: &RunResult<DesignOutcome>) -> Answer
             .as_ref()
             .map_or(0, |r| r.quenched_count())
     };
+    let complete = |i: usize| eval(i).details.robust.as_ref().is_none_or(|r| r.complete());
     let best_of = |k: &str, by_quench: bool| -> Option<usize> {
         usable
             .iter()
             .copied()
-            .filter(|&i| kind(model, result, i) == Some(k))
+            .filter(|&i| kind(model, result, i) == Some(k) && complete(i))
             .min_by(|&a, &b| {
                 let q = if by_quench {
                     quenched(b).cmp(&quenched(a))

@@ -303,6 +303,7 @@ pub fn run(
     }
     data.decision = decision(&answer, &selected);
     data.limitations = studies::limitations(&model);
+    data.limitations.extend(studies::judged_in_part(&result));
     let studied: Vec<_> = selected
         .iter()
         .map(|(_, s)| (s.label.clone(), s.outcome.design))

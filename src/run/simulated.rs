@@ -277,7 +277,9 @@ pub const QUENCH_RANKING_LENGTH: usize = 8;
 
 /// The evaluated designs that quench the squeal in the most conditions of a robust design
 /// (then the lowest combined first level), front or not: where no design is quieter than
-/// no control over every condition, these say how far any came. Empty without `[robust]`.
+/// no control over every condition, these say how far any came. Only designs judged at
+/// every condition are ranked (`[robust] stop_once_no_better` leaves some counts
+/// incomplete). Empty without `[robust]`.
 pub fn quench_ranking(result: &RunResult<DesignOutcome>) -> Vec<QuenchRank> {
     let mut ranked: Vec<QuenchRank> = result
         .evaluations
@@ -285,7 +287,7 @@ pub fn quench_ranking(result: &RunResult<DesignOutcome>) -> Vec<QuenchRank> {
         .enumerate()
         .filter(|(_, (_, e))| e.is_ok())
         .filter_map(|(i, (_, e))| {
-            let r = e.details.robust.as_ref()?;
+            let r = e.details.robust.as_ref().filter(|r| r.complete())?;
             let quenched = r.quenched_count();
             Some(QuenchRank {
                 index: i,
@@ -336,6 +338,7 @@ pub fn pareto_points(result: &RunResult<DesignOutcome>) -> Vec<ParetoPoint> {
             peak_spl_without_tone_db: tone(e).map(|t| t.without_tone.peak_spl_db),
             feasible: !matches!(label, PointLabel::Infeasible | PointLabel::Failed),
             on_front: matches!(label, PointLabel::Front),
+            lower_bound: e.details.robust.as_ref().is_some_and(|r| !r.complete()),
         })
         .collect()
 }

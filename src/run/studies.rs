@@ -5,6 +5,7 @@ use rayon::prelude::*;
 
 use crate::interrupt::{Interrupt, Interrupted};
 use crate::model::{DesignOutcome, DesignPoint, Model};
+use crate::optimise::RunResult;
 use crate::report::data::{
     InputRow, Quantity, ReportData, Role, Sweep, SweepThrough, Warning, WarningKind,
 };
@@ -340,6 +341,28 @@ pub(super) fn quench_margins(
 /// What the model leaves out or fixes by choice, for the first screen: the choices this
 /// problem makes (each stated in its file), the values it marks as calibrated, and what the
 /// model never includes (`docs/MODEL.md`).
+/// How many designs of a robust search were judged at the first conditions only
+/// (`[robust] stop_once_no_better`), in words; `None` when every design was judged at every
+/// condition.
+pub(super) fn judged_in_part(result: &RunResult<DesignOutcome>) -> Option<String> {
+    let partial: Vec<&crate::model::RobustFigures> = result
+        .evaluations
+        .iter()
+        .filter_map(|(_, e)| e.details.robust.as_ref().filter(|r| !r.complete()))
+        .collect();
+    let first = partial.first()?;
+    Some(format!(
+        "{} of the {} designs evaluated were judged at {} of the {} conditions only \
+         ([robust] stop_once_no_better): already no better than no control there and quenching \
+         neither, they could not become quieter than it at the others. Their levels are lower bounds of their worst \
+         case, and the ranking by conditions quenched leaves them out.",
+        partial.len(),
+        result.evaluations.len(),
+        first.conditions.len(),
+        first.condition_count()
+    ))
+}
+
 pub(super) fn limitations(model: &Model) -> Vec<String> {
     use crate::problem::contact::MemoryTime;
     use crate::track::ContactPosition;

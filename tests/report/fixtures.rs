@@ -88,6 +88,7 @@ pub fn pareto_points() -> Vec<ParetoPoint> {
                 peak_spl_without_tone_db: None,
                 feasible: i % 7 != 3,
                 on_front: i % 2 == 0,
+                lower_bound: false,
             });
         }
     }
