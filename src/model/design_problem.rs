@@ -322,7 +322,7 @@ impl<'a> DesignProblem<'a> {
                     .fold(f64::NEG_INFINITY, f64::max)
             })
             .collect();
-        let mut details = std::mem::take(&mut scored)
+        let mut details = scored
             .into_iter()
             .next()
             .map(|(_, e)| e.details)
@@ -397,17 +397,21 @@ impl<'a> DesignProblem<'a> {
         if quenches {
             return false;
         }
+        // The two levels, combined over the judged conditions and over all of no control's.
         let robust = &self.model.loaded.problem.robust;
-        let resolutions = self.objective_resolutions();
-        (0..2).all(|k| {
-            let design: Vec<f64> = scored.iter().map(|(_, e)| e.objectives[k]).collect();
-            let reference: Vec<f64> = no_control.iter().map(|e| e.objectives[k]).collect();
-            let slack = match resolutions.get(k) {
-                Some(Resolution::Absolute(w)) => *w,
-                _ => 0.0,
-            };
-            robust.combine(&reference) <= robust.combine(&design) + slack
-        })
+        let combined = |objectives: Vec<&[f64]>| -> Vec<f64> {
+            (0..2)
+                .map(|k| robust.combine(&objectives.iter().map(|o| o[k]).collect::<Vec<_>>()))
+                .collect()
+        };
+        let design = combined(
+            scored
+                .iter()
+                .map(|(_, e)| e.objectives.as_slice())
+                .collect(),
+        );
+        let reference = combined(no_control.iter().map(|e| e.objectives.as_slice()).collect());
+        crate::pareto::as_good_within_resolution(&reference, &design, &self.objective_resolutions())
     }
 
     /// The catalogue design of an optimiser design.

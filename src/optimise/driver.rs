@@ -15,7 +15,7 @@ use super::evaluation::{Category, Design, Evaluation, Evaluator};
 use super::trust_region::{MultiObjectiveTrustRegion, SearchState};
 use super::OptimiseError;
 use crate::interrupt::Interrupt;
-use crate::pareto::{knee_index, resolved_front, Resolution};
+use crate::pareto::{as_good_within_resolution, knee_index, resolved_front, Resolution};
 use crate::problem::design::OptimiserInput;
 
 /// Settings that shape the search (part of the checkpoint key).
@@ -349,24 +349,13 @@ impl<D> RunResult<D> {
         reference: &[f64],
         resolutions: &[Resolution],
     ) -> usize {
-        let as_good = |objectives: &[f64]| {
-            objectives
-                .iter()
-                .zip(reference)
-                .enumerate()
-                .all(|(k, (d, r))| {
-                    let slack = match resolutions.get(k) {
-                        Some(Resolution::Absolute(w)) => *w,
-                        _ => 0.0,
-                    };
-                    *r <= *d + slack
-                })
-        };
         let dropped: Vec<usize> = self
             .front
             .iter()
             .copied()
-            .filter(|&i| as_good(&self.evaluations[i].1.objectives))
+            .filter(|&i| {
+                as_good_within_resolution(reference, &self.evaluations[i].1.objectives, resolutions)
+            })
             .collect();
         for &i in &dropped {
             self.labels[i] = PointLabel::Feasible;

@@ -13,4 +13,4 @@ pub mod resolution;
 pub use archive::{dominates, non_dominated, ParetoArchive};
 pub use hypervolume::hypervolume;
 pub use knee::knee_index;
-pub use resolution::{resolved_front, Resolution};
+pub use resolution::{as_good_within_resolution, resolved_front, Resolution};

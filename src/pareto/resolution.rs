@@ -62,6 +62,23 @@ impl Resolution {
     }
 }
 
+/// Whether `reference` is as good as `point` in every objective: no worse anywhere, where
+/// an [`Resolution::Absolute`] objective lets it be worse by less than the resolution (a
+/// difference a meter cannot show); the other objectives count every difference.
+pub fn as_good_within_resolution(
+    reference: &[f64],
+    point: &[f64],
+    resolutions: &[Resolution],
+) -> bool {
+    point.iter().zip(reference).enumerate().all(|(k, (p, r))| {
+        let slack = match resolutions.get(k) {
+            Some(Resolution::Absolute(w)) => *w,
+            _ => 0.0,
+        };
+        *r <= *p + slack
+    })
+}
+
 /// Indices (ascending) of the front of `points` at `resolutions` (one per objective; an
 /// empty slice, or all [`Resolution::Exact`], gives [`non_dominated`]'s front).
 pub fn resolved_front(points: &[Vec<f64>], resolutions: &[Resolution]) -> Vec<usize> {

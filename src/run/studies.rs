@@ -338,9 +338,6 @@ pub(super) fn quench_margins(
     )
 }
 
-/// What the model leaves out or fixes by choice, for the first screen: the choices this
-/// problem makes (each stated in its file), the values it marks as calibrated, and what the
-/// model never includes (`docs/MODEL.md`).
 /// How many designs of a robust search were judged at the first conditions only
 /// (`[robust] stop_once_no_better`), in words; `None` when every design was judged at every
 /// condition.
@@ -363,6 +360,9 @@ pub(super) fn judged_in_part(result: &RunResult<DesignOutcome>) -> Option<String
     ))
 }
 
+/// What the model leaves out or fixes by choice, for the first screen: the choices this
+/// problem makes (each stated in its file), the values it marks as calibrated, and what the
+/// model never includes (`docs/MODEL.md`).
 pub(super) fn limitations(model: &Model) -> Vec<String> {
     use crate::problem::contact::MemoryTime;
     use crate::track::ContactPosition;
